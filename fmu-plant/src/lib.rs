@@ -1,0 +1,86 @@
+//! `UnifiedChaoticSystem`: one unified chaotic system as an FMI 2.0 co-simulation FMU. One instance is
+//! the master of a synchronization pair, another the slave (driven by u1..u3).
+//!
+//! The equations are in [`physics`], the integrators in [`ode`]; this file is the variable table and
+//! the step that joins them.
+
+pub mod ode;
+pub mod physics;
+
+use fmu_runtime::{variables, Model, ModelInfo, StepFailure, Values, Variable};
+use ode::dopri5::{self, Tolerances};
+
+variables! {
+    /// The plant's variables; the discriminant is the value reference.
+    pub enum Var {
+        Alpha => Variable::real("alpha").input(0.0).range(0.0, 1.0).unit("1")
+            .describe("Key parameter: Lorenz family below 0.8, Lü at 0.8, Chen family above"),
+        U1 => Variable::real("u1").input(0.0).describe("Control added to dx/dt"),
+        U2 => Variable::real("u2").input(0.0).describe("Control added to dy/dt"),
+        U3 => Variable::real("u3").input(0.0).describe("Control added to dz/dt"),
+        X0 => Variable::real("x0").parameter(15.0).describe("Initial value of x"),
+        Y0 => Variable::real("y0").parameter(20.0).describe("Initial value of y"),
+        Z0 => Variable::real("z0").parameter(10.0).describe("Initial value of z"),
+        X => Variable::real("x").output(&[], &[Var::X0]).describe("State x"),
+        Y => Variable::real("y").output(&[], &[Var::Y0]).describe("State y"),
+        Z => Variable::real("z").output(&[], &[Var::Z0]).describe("State z"),
+        Solver => Variable::integer("solver").parameter(0.0).range(0.0, 1.0)
+            .describe("0: error-controlled Dormand-Prince 5(4) (default); 1: classic RK4 with substeps of fixed_step"),
+        RelTol => Variable::real("rel_tol").parameter(1e-10).range(1e-14, 1e-2)
+            .describe("Relative tolerance of the adaptive solver"),
+        AbsTol => Variable::real("abs_tol").parameter(1e-10).range(1e-16, 1.0)
+            .describe("Absolute tolerance of the adaptive solver"),
+        FixedStep => Variable::real("fixed_step").parameter(1e-3).range(1e-9, 1.0).unit("s")
+            .describe("RK4 substep; the last substep of a communication step is shortened to end at t+h"),
+    }
+}
+
+pub struct UnifiedChaoticSystem;
+
+const STATE: [Var; 3] = [Var::X, Var::Y, Var::Z];
+const INITIAL: [Var; 3] = [Var::X0, Var::Y0, Var::Z0];
+const CONTROL: [Var; 3] = [Var::U1, Var::U2, Var::U3];
+
+fn read(v: &Values<Var>, vars: [Var; 3]) -> [f64; 3] {
+    vars.map(|var| v.real(var))
+}
+
+impl Model for UnifiedChaoticSystem {
+    type Var = Var;
+    const INFO: ModelInfo = ModelInfo {
+        identifier: "UnifiedChaoticSystem",
+        description: "Unified chaotic system (Lorenz / Lü / Chen family) with additive control inputs",
+        documentation_html: include_str!("documentation.html"),
+        default_stop_time: 30.0,
+        default_step_size: 1e-3,
+    };
+
+    fn initialize(v: &mut Values<Var>) {
+        for (state, initial) in STATE.into_iter().zip(INITIAL) {
+            v.set_real(state, v.real(initial));
+        }
+    }
+
+    fn do_step(v: &mut Values<Var>, t: f64, h: f64) -> Result<(), StepFailure> {
+        // Inputs are held over the step (zero-order hold): alpha and u are read once.
+        let alpha = v.real(Var::Alpha);
+        let u = read(v, CONTROL);
+        let f = |_t: f64, s: &physics::State| physics::derivatives(alpha, s, &u);
+        let x0 = read(v, STATE);
+        let result = match v.integer(Var::Solver) {
+            1 => ode::rk4::integrate(f, t, x0, t + h, v.real(Var::FixedStep)),
+            _ => {
+                let tol = Tolerances { rel_tol: v.real(Var::RelTol), abs_tol: v.real(Var::AbsTol) };
+                dopri5::integrate(f, t, x0, t + h, tol).map(|(x, _)| x)
+            }
+        };
+        let x = result.map_err(|e| StepFailure(e.to_string()))?;
+        for (state, value) in STATE.into_iter().zip(x) {
+            v.set_real(state, value);
+        }
+        Ok(())
+    }
+}
+
+#[cfg(feature = "fmi-export")]
+fmu_runtime::export_fmi2!(crate::UnifiedChaoticSystem);

@@ -1,0 +1,43 @@
+//! Integrators for x' = f(t, x) over one communication step, each ending exactly at the step's end.
+
+pub mod dopri5;
+pub mod rk4;
+
+/// Why an integration could not reach its end.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Failure {
+    /// The state or its rate stopped being a finite number at time t.
+    NotFinite { t: f64 },
+    /// The adaptive step size fell below what f64 can resolve at time t.
+    StepTooSmall { t: f64, h: f64 },
+    /// More substeps than allowed for one call.
+    TooManySteps { t: f64, steps: usize },
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failure::NotFinite { t } => write!(f, "the state became non-finite at t = {t}"),
+            Failure::StepTooSmall { t, h } => write!(f, "step size {h:e} too small at t = {t}"),
+            Failure::TooManySteps { t, steps } => write!(f, "{steps} substeps did not reach the end (at t = {t})"),
+        }
+    }
+}
+
+pub(crate) fn all_finite<const N: usize>(x: &[f64; N]) -> bool {
+    x.iter().all(|v| v.is_finite())
+}
+
+/// a + h * sum(c_i k_i), the stage combination both methods use.
+#[inline(always)]
+pub(crate) fn combine<const N: usize>(x: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
+    let mut out = *x;
+    for (i, o) in out.iter_mut().enumerate() {
+        let mut sum = 0.0;
+        for (c, k) in terms {
+            sum += c * k[i];
+        }
+        *o += h * sum;
+    }
+    out
+}

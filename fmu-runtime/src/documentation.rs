@@ -1,0 +1,57 @@
+//! documentation/index.html of an FMU: the model's own text plus the variable table, from the table.
+
+use crate::model::Model;
+use crate::variable::VariableSet;
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+pub fn index_html<M: Model>() -> String {
+    let info = &M::INFO;
+    let mut rows = String::new();
+    for &v in M::Var::ALL {
+        let s = v.spec();
+        let show = |x: Option<f64>| x.map_or(String::new(), |x| s.format_value(x));
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            escape(s.name),
+            v.vr(),
+            s.ty.fmi_name(),
+            s.causality.fmi_name(),
+            s.variability.fmi_name(),
+            show(s.start),
+            show(s.min),
+            show(s.max),
+            s.unit.unwrap_or(""),
+            escape(s.description),
+        ));
+    }
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{id}</title>
+<style>body{{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}}
+table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:.2em .5em;text-align:left}}
+pre{{background:#f4f4f4;padding:.5em}}</style></head>
+<body>
+<h1>{id}</h1>
+<p>{description}</p>
+{body}
+<h2>Variables</h2>
+<table><tr><th>name</th><th>value reference</th><th>type</th><th>causality</th><th>variability</th><th>start</th><th>min</th><th>max</th><th>unit</th><th>description</th></tr>
+{rows}</table>
+<h2>FMI behaviour</h2>
+<p>FMI 2.0 co-simulation; GUID <code>{guid}</code>. Values are checked when set: a value outside its range,
+a non-finite number, an unknown value reference or a variable of another type is refused with
+<code>fmi2Error</code> and a log message naming the variable and the value, and nothing is changed.
+A step whose result is not finite returns <code>fmi2Discard</code> and keeps the state at its start.
+FMU states can be saved, restored and serialized. Log categories: <code>logStatusWarning</code>,
+<code>logStatusDiscard</code>, <code>logStatusError</code>, <code>logStatusFatal</code>, <code>logAll</code>.</p>
+</body></html>
+"#,
+        id = escape(info.identifier),
+        description = escape(info.description),
+        body = info.documentation_html,
+        guid = crate::description::guid::<M>(),
+    )
+}

@@ -1,0 +1,294 @@
+//! One FMU instance: the behaviour of every FMI call in safe Rust. ffi.rs turns C arguments into these
+//! calls; this file never sees a raw pointer.
+
+use crate::fmi2::fmi2Status;
+use crate::logger::Logger;
+use crate::model::{Model, Values};
+use crate::state_machine::State;
+use crate::variable::{Causality, Type, Variability, VariableSet};
+
+/// A call's outcome other than plain success: the status to return and the message that explains it.
+/// A `Warning` means the call did its work; anything worse means it changed nothing.
+#[derive(Debug)]
+pub struct Notice {
+    pub status: fmi2Status,
+    pub message: String,
+}
+
+pub type Outcome = Result<(), Notice>;
+
+pub fn error(message: impl Into<String>) -> Notice {
+    Notice { status: fmi2Status::fmi2Error, message: message.into() }
+}
+
+/// How far the importer's currentCommunicationPoint may differ from the FMU's own time, relative to
+/// the larger of the two magnitudes involved (time and step).
+const TIME_TOLERANCE: f64 = 1e-9;
+
+pub struct Instance<M: Model> {
+    pub(crate) logger: Logger,
+    pub(crate) state: State,
+    pub(crate) guid: String,
+    pub(crate) resource_location: String,
+    pub(crate) values: Values<M::Var>,
+    /// The values before a step, put back if the step fails: no state is lost or half-changed.
+    before_step: Values<M::Var>,
+    pub(crate) time: f64,
+    pub(crate) start_time: f64,
+    pub(crate) stop_time: Option<f64>,
+    /// fmi2Terminated: set when a step failed and the FMU cannot go on from its state.
+    pub(crate) terminated: bool,
+    /// Inputs or parameters changed since the calculated values were last brought up to date.
+    dirty: bool,
+}
+
+impl<M: Model> Instance<M> {
+    pub fn new(logger: Logger, guid: String, resource_location: String) -> Self {
+        Instance {
+            logger,
+            state: State::Instantiated,
+            guid,
+            resource_location,
+            values: Values::start(),
+            before_step: Values::start(),
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            terminated: false,
+            dirty: true,
+        }
+    }
+
+    pub fn resource_location(&self) -> &str {
+        &self.resource_location
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn values(&self) -> &Values<M::Var> {
+        &self.values
+    }
+
+    fn trace(&self, message: impl FnOnce() -> String) {
+        if self.logger.wants(fmi2Status::fmi2OK) {
+            self.logger.log(fmi2Status::fmi2OK, &message());
+        }
+    }
+
+    /// Brings calculated values up to date before they are read.
+    fn refresh(&mut self) {
+        if self.dirty {
+            if self.state == State::InitializationMode {
+                M::initialize(&mut self.values);
+            }
+            M::evaluate(&mut self.values);
+            self.dirty = false;
+        }
+    }
+
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Outcome {
+        if !start.is_finite() {
+            return Err(error(format!("startTime = {start} is not finite")));
+        }
+        if let Some(stop) = stop {
+            if !(stop.is_finite() && stop >= start) {
+                return Err(error(format!("stopTime = {stop} must be finite and not before startTime = {start}")));
+            }
+        }
+        self.start_time = start;
+        self.time = start;
+        self.stop_time = stop;
+        self.trace(|| format!("startTime = {start}, stopTime = {stop:?}, tolerance = {tolerance:?}"));
+        Ok(())
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Outcome {
+        self.state = State::InitializationMode;
+        self.dirty = true;
+        Ok(())
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Outcome {
+        self.dirty = true;
+        self.refresh();
+        self.state = State::StepComplete;
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) -> Outcome {
+        self.state = State::Terminated;
+        Ok(())
+    }
+
+    /// Back to the state right after fmi2Instantiate: start values, time 0, no experiment set up.
+    pub fn reset(&mut self) -> Outcome {
+        self.values = Values::start();
+        self.time = 0.0;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.terminated = false;
+        self.dirty = true;
+        self.state = State::Instantiated;
+        Ok(())
+    }
+
+    /// The variable behind a value reference, if it exists and has the type of the calling function.
+    fn variable(&self, vr: u32, ty: Type) -> Result<M::Var, Notice> {
+        let v = M::Var::from_vr(vr).ok_or_else(|| error(format!("unknown value reference {vr}")))?;
+        let spec = v.spec();
+        if spec.ty != ty {
+            return Err(error(format!(
+                "value reference {vr} is {} ({}), not {}",
+                spec.name,
+                spec.ty.fmi_name(),
+                ty.fmi_name()
+            )));
+        }
+        Ok(v)
+    }
+
+    /// Reads variables of one type into `out` (converted by `convert`). Nothing is written on error.
+    pub fn get<T>(&mut self, ty: Type, vrs: &[u32], out: &mut [T], convert: impl Fn(f64) -> T) -> Outcome {
+        let vars = vrs.iter().map(|&vr| self.variable(vr, ty)).collect::<Result<Vec<_>, _>>()?;
+        self.refresh();
+        for (slot, v) in out.iter_mut().zip(vars) {
+            *slot = convert(self.values.real(v));
+        }
+        Ok(())
+    }
+
+    /// Why this variable may not take this value now, if it may not.
+    fn reject(&self, v: M::Var, value: f64) -> Option<String> {
+        let s = v.spec();
+        let shown = s.format_value(value);
+        if !s.is_settable() {
+            return Some(format!("{} cannot be set: its causality is {}", s.name, s.causality.fmi_name()));
+        }
+        if self.state == State::StepComplete
+            && s.causality == Causality::Parameter
+            && s.variability == Variability::Fixed
+        {
+            return Some(format!(
+                "{} is a fixed parameter: it can only be set before fmi2ExitInitializationMode (value {shown})",
+                s.name
+            ));
+        }
+        if s.ty == Type::Real && !value.is_finite() {
+            return Some(format!("{} = {shown} is not a finite number", s.name));
+        }
+        let below = s.min.is_some_and(|min| value < min);
+        let above = s.max.is_some_and(|max| value > max);
+        if below || above {
+            let min = s.min.map_or("-inf".into(), |m| s.format_value(m));
+            let max = s.max.map_or("inf".into(), |m| s.format_value(m));
+            return Some(format!("{} = {shown} is outside its range [{min}, {max}]", s.name));
+        }
+        None
+    }
+
+    /// Writes variables of one type: all of them or, if any is rejected, none.
+    pub fn set(&mut self, ty: Type, vrs: &[u32], values: &[f64]) -> Outcome {
+        let mut checked = Vec::with_capacity(vrs.len());
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = self.variable(vr, ty)?;
+            if let Some(why) = self.reject(v, value) {
+                return Err(error(why));
+            }
+            checked.push((v, value));
+        }
+        for (v, value) in checked {
+            *self.values.slot_mut(v.index()) = value;
+        }
+        self.dirty = true;
+        Ok(())
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Outcome {
+        self.trace(|| format!("doStep t = {t}, h = {h}"));
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(error(format!("communicationStepSize = {h} must be positive and finite")));
+        }
+        let tolerance = TIME_TOLERANCE * self.time.abs().max(h);
+        if !t.is_finite() || (t - self.time).abs() > tolerance {
+            return Err(error(format!(
+                "currentCommunicationPoint = {t} does not match the FMU's time {} (a step was skipped or repeated)",
+                self.time
+            )));
+        }
+        if let Some(stop) = self.stop_time {
+            if t + h > stop + TIME_TOLERANCE * stop.abs().max(h) {
+                return Err(error(format!("a step from {t} by {h} goes past stopTime = {stop}")));
+            }
+        }
+        self.refresh();
+        self.before_step.copy_from(&self.values);
+        match M::do_step(&mut self.values, t, h) {
+            Ok(()) => {
+                self.time = t + h;
+                self.dirty = true;
+                Ok(())
+            }
+            Err(failure) => {
+                self.values.copy_from(&self.before_step);
+                self.state = State::StepFailed;
+                self.terminated = true;
+                Err(Notice {
+                    status: fmi2Status::fmi2Discard,
+                    message: format!(
+                        "step from t = {t} by h = {h} failed: {}; the state of t = {t} is kept",
+                        failure.0
+                    ),
+                })
+            }
+        }
+    }
+
+    /// fmi2GetDirectionalDerivative: dv_unknown = J dv_known, J of outputs with respect to inputs.
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Outcome {
+        if !M::PROVIDES_DIRECTIONAL_DERIVATIVE {
+            return Err(error("not provided by this model (providesDirectionalDerivative is false)"));
+        }
+        let find = |vr: u32, causality: Causality| -> Result<M::Var, Notice> {
+            let v = self.variable(vr, Type::Real)?;
+            if v.spec().causality != causality {
+                return Err(error(format!("{} is not an {}", v.spec().name, causality.fmi_name())));
+            }
+            Ok(v)
+        };
+        let unknowns = unknowns.iter().map(|&vr| find(vr, Causality::Output)).collect::<Result<Vec<_>, _>>()?;
+        let knowns = knowns.iter().map(|&vr| find(vr, Causality::Input)).collect::<Result<Vec<_>, _>>()?;
+        if let Some(bad) = dv_known.iter().find(|d| !d.is_finite()) {
+            return Err(error(format!("dvKnown contains {bad}")));
+        }
+        self.refresh();
+        let mut result = vec![0.0; unknowns.len()];
+        for (r, &u) in result.iter_mut().zip(&unknowns) {
+            for (&k, &dk) in knowns.iter().zip(dv_known) {
+                let d = M::partial_derivative(&self.values, u, k).ok_or_else(|| {
+                    error(format!("d{}/d{} is not available", u.spec().name, k.spec().name))
+                })?;
+                *r += d * dk;
+            }
+        }
+        dv_unknown.copy_from_slice(&result);
+        Ok(())
+    }
+
+    pub(crate) fn restore(&mut self, snapshot: &crate::snapshot::Snapshot<M>) {
+        self.state = snapshot.state;
+        self.time = snapshot.time;
+        self.start_time = snapshot.start_time;
+        self.stop_time = snapshot.stop_time;
+        self.terminated = snapshot.terminated;
+        self.values.copy_from(&snapshot.values);
+        self.dirty = true;
+    }
+}

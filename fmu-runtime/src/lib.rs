@@ -1,0 +1,20 @@
+//! The FMI 2.0 co-simulation runtime shared by the project's models.
+//!
+//! A model is a variable table ([`variables!`]) and an implementation of [`Model`]: plain Rust on
+//! [`Values`]. This crate does everything FMI: the C API ([`ffi`], exported by [`export_fmi2!`]), the
+//! state machine ([`state_machine`]), checking and logging, FMU states ([`snapshot`]),
+//! modelDescription.xml and the GUID ([`description`]) and the FMU's documentation page.
+
+pub mod description;
+pub mod documentation;
+pub mod ffi;
+pub mod fmi2;
+pub mod instance;
+pub mod logger;
+pub mod model;
+pub mod snapshot;
+pub mod state_machine;
+pub mod variable;
+
+pub use model::{Model, ModelInfo, StepFailure, Values};
+pub use variable::{check_table, Variable, VariableSet};

@@ -1,0 +1,99 @@
+//! Messages to the importer through its variadic, printf-style logger callback.
+
+use crate::fmi2::{fmi2CallbackFunctions, fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
+use std::ffi::{CStr, CString};
+
+/// The log categories declared in modelDescription.xml, with the status each one reports.
+pub const CATEGORIES: &[(&str, &str)] = &[
+    ("logStatusWarning", "Warnings: the computation goes on, something is not quite right"),
+    ("logStatusDiscard", "A step that could not be completed (fmi2Discard)"),
+    ("logStatusError", "Rejected calls and values (fmi2Error)"),
+    ("logStatusFatal", "Unrecoverable failures (fmi2Fatal)"),
+    ("logAll", "Everything else: the calls and their arguments, for debugging"),
+];
+
+fn category_of(status: fmi2Status) -> usize {
+    match status {
+        fmi2Status::fmi2Warning => 0,
+        fmi2Status::fmi2Discard => 1,
+        fmi2Status::fmi2Error => 2,
+        fmi2Status::fmi2Fatal => 3,
+        _ => 4,
+    }
+}
+
+pub struct Logger {
+    callback: Option<fmi2CallbackLogger>,
+    environment: fmi2ComponentEnvironment,
+    instance_name: CString,
+    debug_logging: bool,
+    /// One flag per entry of CATEGORIES; consulted only while debug logging is on.
+    enabled: [bool; CATEGORIES.len()],
+}
+
+impl Logger {
+    /// Keeps the callback pointers, not the importer's struct, which may be gone after fmi2Instantiate.
+    pub fn new(functions: &fmi2CallbackFunctions, instance_name: &CStr, debug_logging: bool) -> Logger {
+        Logger {
+            callback: functions.logger,
+            environment: functions.componentEnvironment,
+            instance_name: instance_name.to_owned(),
+            debug_logging,
+            enabled: [true; CATEGORIES.len()],
+        }
+    }
+
+    pub fn instance_name(&self) -> &str {
+        self.instance_name.to_str().unwrap_or("?")
+    }
+
+    /// fmi2SetDebugLogging: an empty list selects every category; an unknown name changes nothing.
+    pub fn configure(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
+        let mut enabled = [categories.is_empty(); CATEGORIES.len()];
+        for name in categories {
+            let i = CATEGORIES
+                .iter()
+                .position(|(c, _)| c == name)
+                .ok_or_else(|| format!("unknown log category {name:?}"))?;
+            enabled[i] = true;
+        }
+        self.debug_logging = on;
+        self.enabled = enabled;
+        Ok(())
+    }
+
+    /// Messages that explain a status other than OK always go out; OK-level ones only with debug logging
+    /// on and their category selected.
+    pub fn wants(&self, status: fmi2Status) -> bool {
+        if status == fmi2Status::fmi2OK || status == fmi2Status::fmi2Pending {
+            self.debug_logging && self.enabled[category_of(status)]
+        } else {
+            !self.debug_logging || self.enabled[category_of(status)]
+        }
+    }
+
+    pub fn log(&self, status: fmi2Status, message: &str) {
+        let Some(callback) = self.callback else { return };
+        if !self.wants(status) {
+            return;
+        }
+        let category = CString::new(CATEGORIES[category_of(status)].0).unwrap_or_default();
+        // An interior NUL would truncate the text; no '%' reaches the format string.
+        let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
+        unsafe {
+            callback(
+                self.environment,
+                self.instance_name.as_ptr(),
+                status,
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                text.as_ptr(),
+            );
+        }
+    }
+}
+
+/// Logs through a callback struct before an instance exists (a failed fmi2Instantiate).
+pub fn log_without_instance(functions: &fmi2CallbackFunctions, instance_name: &CStr, message: &str) {
+    Logger::new(functions, instance_name, false).log(fmi2Status::fmi2Error, message);
+}

@@ -1,0 +1,92 @@
+//! What a model provides to the runtime: its variable table, its equations, its step.
+
+use crate::variable::VariableSet;
+
+/// Every variable's value, indexed by value reference. Booleans are 0/1 and Integers exact; the
+/// variable table says which type each slot is.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Values<V: VariableSet> {
+    slots: Vec<f64>,
+    _vars: std::marker::PhantomData<V>,
+}
+
+impl<V: VariableSet> Values<V> {
+    /// The start values of the table (0 where a variable has none: calculated outputs).
+    pub fn start() -> Self {
+        let slots = V::ALL.iter().map(|v| v.spec().start.unwrap_or(0.0)).collect();
+        Values { slots, _vars: std::marker::PhantomData }
+    }
+    pub fn real(&self, v: V) -> f64 {
+        self.slots[v.index()]
+    }
+    pub fn set_real(&mut self, v: V, value: f64) {
+        self.slots[v.index()] = value;
+    }
+    pub fn boolean(&self, v: V) -> bool {
+        self.slots[v.index()] != 0.0
+    }
+    pub fn set_boolean(&mut self, v: V, value: bool) {
+        self.slots[v.index()] = if value { 1.0 } else { 0.0 };
+    }
+    pub fn integer(&self, v: V) -> i32 {
+        self.slots[v.index()] as i32
+    }
+    pub fn set_integer(&mut self, v: V, value: i32) {
+        self.slots[v.index()] = value as f64;
+    }
+    pub fn as_slice(&self) -> &[f64] {
+        &self.slots
+    }
+    pub(crate) fn slot_mut(&mut self, index: usize) -> &mut f64 {
+        &mut self.slots[index]
+    }
+    pub(crate) fn copy_from(&mut self, other: &Self) {
+        self.slots.copy_from_slice(&other.slots);
+    }
+    pub(crate) fn from_slots(slots: Vec<f64>) -> Option<Self> {
+        (slots.len() == V::ALL.len()).then_some(Values { slots, _vars: std::marker::PhantomData })
+    }
+}
+
+/// Why a step could not be completed. The runtime restores the values as they were before the step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepFailure(pub String);
+
+/// Descriptive metadata that goes into modelDescription.xml and documentation/index.html.
+pub struct ModelInfo {
+    /// modelName and modelIdentifier: the binary is `binaries/<platform>/<IDENTIFIER>.so`.
+    pub identifier: &'static str,
+    pub description: &'static str,
+    /// An HTML fragment: the equations and how to wire the model; the runtime adds the variable table.
+    pub documentation_html: &'static str,
+    /// DefaultExperiment: stop time and communication step size.
+    pub default_stop_time: f64,
+    pub default_step_size: f64,
+}
+
+/// A co-simulation model on the shared FMI 2.0 runtime. All methods are plain Rust on [`Values`]:
+/// the runtime does the FMI state machine, checking, logging and memory.
+pub trait Model: 'static {
+    type Var: VariableSet;
+    const INFO: ModelInfo;
+    /// `providesDirectionalDerivative` in the XML: the model implements [`Model::directional_derivative`].
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = false;
+
+    /// Derives the calculated values from start values and parameters during initialization
+    /// (e.g. a state from its initial-value parameter). Called before any get in initialization mode
+    /// that follows a set, and on leaving initialization mode.
+    fn initialize(_values: &mut Values<Self::Var>) {}
+
+    /// Recomputes outputs with direct feedthrough from the current inputs; called before a get that
+    /// follows a set or a step.
+    fn evaluate(_values: &mut Values<Self::Var>) {}
+
+    /// Advances the model from `t` to `t + h`, inputs held. On `Err`, the runtime keeps the values of `t`.
+    fn do_step(values: &mut Values<Self::Var>, t: f64, h: f64) -> Result<(), StepFailure>;
+
+    /// d(unknown)/d(known) at the current values, for outputs with respect to inputs. Only called when
+    /// `PROVIDES_DIRECTIONAL_DERIVATIVE` is true; `None` means this pair is not differentiable here.
+    fn partial_derivative(_values: &Values<Self::Var>, _unknown: Self::Var, _known: Self::Var) -> Option<f64> {
+        None
+    }
+}

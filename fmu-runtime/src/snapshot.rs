@@ -1,0 +1,158 @@
+//! FMU states (fmi2GetFMUstate & co.) and their serialized form.
+//!
+//! Byte format, version 1, little-endian, never a raw memory copy:
+//!
+//! | field | bytes |
+//! |---|---|
+//! | magic `SYNCFMU` + NUL | 8 |
+//! | format version (u32) | 4 |
+//! | GUID length (u32), GUID (UTF-8) | 4 + n |
+//! | state code (u8), terminated (u8), stop time defined (u8) | 3 |
+//! | time, start time, stop time (f64) | 24 |
+//! | number of values (u32), values (f64 each, value-reference order) | 4 + 8 m |
+//! | CRC-32 of everything before it (u32) | 4 |
+//!
+//! A blob from another model, another table (GUID), a truncated or corrupted one is refused.
+
+use crate::instance::{error, Instance, Notice};
+use crate::model::{Model, Values};
+use crate::state_machine::State;
+use crate::variable::{Type, VariableSet};
+
+const MAGIC: &[u8; 8] = b"SYNCFMU\0";
+const FORMAT_VERSION: u32 = 1;
+
+/// An FMU state in memory. `tag` guards against a pointer to another model's state: only snapshots made
+/// by an instance with the same GUID are accepted.
+pub struct Snapshot<M: Model> {
+    tag: u64,
+    pub(crate) guid: String,
+    pub(crate) state: State,
+    pub(crate) terminated: bool,
+    pub(crate) time: f64,
+    pub(crate) start_time: f64,
+    pub(crate) stop_time: Option<f64>,
+    pub(crate) values: Values<M::Var>,
+}
+
+fn tag_of(guid: &str) -> u64 {
+    0x5359_4e43_464d_5532 ^ u64::from(crc32fast::hash(guid.as_bytes()))
+}
+
+impl<M: Model> Snapshot<M> {
+    pub fn of(instance: &Instance<M>) -> Self {
+        Snapshot {
+            tag: tag_of(&instance.guid),
+            guid: instance.guid.clone(),
+            state: instance.state,
+            terminated: instance.terminated,
+            time: instance.time,
+            start_time: instance.start_time,
+            stop_time: instance.stop_time,
+            values: instance.values.clone(),
+        }
+    }
+
+    pub fn belongs_to(&self, instance: &Instance<M>) -> bool {
+        self.tag == tag_of(&instance.guid) && self.guid == instance.guid
+    }
+
+    pub fn serialize(&self) -> Vec<u8> {
+        let mut b = Vec::with_capacity(self.serialized_size());
+        b.extend_from_slice(MAGIC);
+        b.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        b.extend_from_slice(&(self.guid.len() as u32).to_le_bytes());
+        b.extend_from_slice(self.guid.as_bytes());
+        b.extend_from_slice(&[self.state as u8, self.terminated as u8, self.stop_time.is_some() as u8]);
+        for x in [self.time, self.start_time, self.stop_time.unwrap_or(0.0)] {
+            b.extend_from_slice(&x.to_le_bytes());
+        }
+        let values = self.values.as_slice();
+        b.extend_from_slice(&(values.len() as u32).to_le_bytes());
+        for x in values {
+            b.extend_from_slice(&x.to_le_bytes());
+        }
+        let crc = crc32fast::hash(&b);
+        b.extend_from_slice(&crc.to_le_bytes());
+        b
+    }
+
+    pub fn serialized_size(&self) -> usize {
+        8 + 4 + 4 + self.guid.len() + 3 + 24 + 4 + 8 * self.values.as_slice().len() + 4
+    }
+
+    /// Reads a blob written by [`Snapshot::serialize`] for a model with this GUID.
+    pub fn deserialize(bytes: &[u8], guid: &str) -> Result<Self, Notice> {
+        let corrupt = |what: &str| error(format!("serialized FMU state refused: {what}"));
+        if bytes.len() < 4 + MAGIC.len() + 4 {
+            return Err(corrupt(&format!("{} bytes is too short", bytes.len())));
+        }
+        let (body, crc) = bytes.split_at(bytes.len() - 4);
+        if crc32fast::hash(body) != u32::from_le_bytes(crc.try_into().unwrap()) {
+            return Err(corrupt("checksum mismatch (truncated or corrupted)"));
+        }
+        let mut r = Reader(body);
+        if r.take(8)? != MAGIC {
+            return Err(corrupt("not an FMU state of this runtime (bad magic)"));
+        }
+        let version = r.u32()?;
+        if version != FORMAT_VERSION {
+            return Err(corrupt(&format!("format version {version}, this binary reads {FORMAT_VERSION}")));
+        }
+        let n = r.u32()? as usize;
+        let blob_guid = std::str::from_utf8(r.take(n)?).map_err(|_| corrupt("GUID is not UTF-8"))?;
+        if blob_guid != guid {
+            return Err(corrupt(&format!("made by GUID {blob_guid}, this FMU is {guid}")));
+        }
+        let flags = r.take(3)?;
+        let state = State::from_code(flags[0]).ok_or_else(|| corrupt(&format!("state code {}", flags[0])))?;
+        let (time, start_time, stop) = (r.f64()?, r.f64()?, r.f64()?);
+        let count = r.u32()? as usize;
+        if count != M::Var::ALL.len() {
+            return Err(corrupt(&format!("{count} values, the model has {}", M::Var::ALL.len())));
+        }
+        let slots = (0..count).map(|_| r.f64()).collect::<Result<Vec<_>, _>>()?;
+        if !r.0.is_empty() {
+            return Err(corrupt(&format!("{} trailing bytes", r.0.len())));
+        }
+        for (&v, &x) in M::Var::ALL.iter().zip(&slots) {
+            let valid = match v.spec().ty {
+                Type::Real => !x.is_nan() || !v.spec().is_settable(),
+                Type::Integer => x.fract() == 0.0 && x.abs() <= i32::MAX as f64,
+                Type::Boolean => x == 0.0 || x == 1.0,
+            };
+            if !valid {
+                return Err(corrupt(&format!("{} = {x} is not a valid value", v.spec().name)));
+            }
+        }
+        Ok(Snapshot {
+            tag: tag_of(guid),
+            guid: guid.to_string(),
+            state,
+            terminated: flags[1] != 0,
+            time,
+            start_time,
+            stop_time: (flags[2] != 0).then_some(stop),
+            values: Values::from_slots(slots).ok_or_else(|| corrupt("value count"))?,
+        })
+    }
+}
+
+struct Reader<'a>(&'a [u8]);
+
+impl<'a> Reader<'a> {
+    fn take(&mut self, n: usize) -> Result<&'a [u8], Notice> {
+        if self.0.len() < n {
+            return Err(error("serialized FMU state refused: truncated"));
+        }
+        let (head, tail) = self.0.split_at(n);
+        self.0 = tail;
+        Ok(head)
+    }
+    fn u32(&mut self) -> Result<u32, Notice> {
+        Ok(u32::from_le_bytes(self.take(4)?.try_into().unwrap()))
+    }
+    fn f64(&mut self) -> Result<f64, Notice> {
+        Ok(f64::from_le_bytes(self.take(8)?.try_into().unwrap()))
+    }
+}

@@ -1,0 +1,256 @@
+//! One declaration per model variable. A model's table of these is the single source of truth for
+//! value references, get/set dispatch and checking, modelDescription.xml, ModelStructure and the GUID.
+
+/// FMI 2.0 causality, restricted to what co-simulation models here use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+    Local,
+}
+
+impl Causality {
+    pub const fn fmi_name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+impl Variability {
+    pub const fn fmi_name(self) -> &'static str {
+        match self {
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Calculated,
+}
+
+/// The FMI base type of a variable. Every value is held as an `f64` in the instance (Booleans as 0/1,
+/// Integers exactly); the type decides which fmi2Get/Set function may touch it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Type {
+    Real,
+    Integer,
+    Boolean,
+}
+
+impl Type {
+    pub const fn fmi_name(self) -> &'static str {
+        match self {
+            Type::Real => "Real",
+            Type::Integer => "Integer",
+            Type::Boolean => "Boolean",
+        }
+    }
+}
+
+/// A variable's declaration. `V` is the model's variable enum, so dependency lists name variables,
+/// not indices, and a typo is a compile error.
+#[derive(Clone, Copy, Debug)]
+pub struct Variable<V: 'static> {
+    pub name: &'static str,
+    pub ty: Type,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub initial: Initial,
+    pub start: Option<f64>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub unit: Option<&'static str>,
+    pub description: &'static str,
+    /// ModelStructure/Outputs: the inputs an output depends on at communication points
+    /// (empty: no direct feedthrough).
+    pub output_dependencies: &'static [V],
+    /// ModelStructure/InitialUnknowns: the inputs and exact parameters a calculated output
+    /// depends on during initialization.
+    pub initial_dependencies: &'static [V],
+}
+
+impl<V: 'static> Variable<V> {
+    const fn new(name: &'static str, ty: Type) -> Self {
+        Variable {
+            name,
+            ty,
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            initial: Initial::Calculated,
+            start: None,
+            min: None,
+            max: None,
+            unit: None,
+            description: "",
+            output_dependencies: &[],
+            initial_dependencies: &[],
+        }
+    }
+    pub const fn real(name: &'static str) -> Self {
+        Self::new(name, Type::Real)
+    }
+    pub const fn integer(name: &'static str) -> Self {
+        Self::new(name, Type::Integer)
+    }
+    pub const fn boolean(name: &'static str) -> Self {
+        Self::new(name, Type::Boolean)
+    }
+
+    /// Non-Real variables cannot be continuous (FMI 2.0 §2.2.7).
+    const fn time_variability(ty: Type) -> Variability {
+        match ty {
+            Type::Real => Variability::Continuous,
+            _ => Variability::Discrete,
+        }
+    }
+
+    /// An input with a start value (Booleans: 0 = false, 1 = true).
+    pub const fn input(mut self, start: f64) -> Self {
+        self.causality = Causality::Input;
+        self.variability = Self::time_variability(self.ty);
+        self.initial = Initial::Exact;
+        self.start = Some(start);
+        self
+    }
+    /// A fixed parameter: set before or during initialization only.
+    pub const fn parameter(mut self, start: f64) -> Self {
+        self.causality = Causality::Parameter;
+        self.variability = Variability::Fixed;
+        self.initial = Initial::Exact;
+        self.start = Some(start);
+        self
+    }
+    /// A tunable parameter: may also change between communication steps.
+    pub const fn tunable(mut self) -> Self {
+        self.variability = Variability::Tunable;
+        self
+    }
+    /// An output calculated by the model. `now` lists the inputs it depends on at communication points,
+    /// `initially` the inputs and parameters it depends on during initialization.
+    pub const fn output(mut self, now: &'static [V], initially: &'static [V]) -> Self {
+        self.causality = Causality::Output;
+        self.variability = Self::time_variability(self.ty);
+        self.initial = Initial::Calculated;
+        self.start = None;
+        self.output_dependencies = now;
+        self.initial_dependencies = initially;
+        self
+    }
+    pub const fn range(mut self, min: f64, max: f64) -> Self {
+        self.min = Some(min);
+        self.max = Some(max);
+        self
+    }
+    pub const fn unit(mut self, unit: &'static str) -> Self {
+        self.unit = Some(unit);
+        self
+    }
+    pub const fn describe(mut self, description: &'static str) -> Self {
+        self.description = description;
+        self
+    }
+
+    /// May this variable be written by the importer at all (FMI 2.0 §2.2.7: inputs and exact parameters)?
+    pub fn is_settable(&self) -> bool {
+        matches!(self.causality, Causality::Input | Causality::Parameter)
+    }
+
+    /// The value's textual form in log messages and XML.
+    pub fn format_value(&self, value: f64) -> String {
+        match self.ty {
+            Type::Real => format!("{value:?}"),
+            Type::Integer => format!("{}", value as i64),
+            Type::Boolean => (if value != 0.0 { "true" } else { "false" }).to_string(),
+        }
+    }
+}
+
+/// A model's set of variables: an enum whose discriminants are the value references. Implemented by
+/// the [`variables!`](crate::variables) macro, which keeps enum, order and declarations in one list.
+pub trait VariableSet: Copy + Eq + std::fmt::Debug + 'static {
+    /// Every variable, in value-reference order (ALL[i].vr() == i).
+    const ALL: &'static [Self];
+    fn vr(self) -> u32;
+    fn spec(self) -> &'static Variable<Self>;
+    fn from_vr(vr: u32) -> Option<Self> {
+        Self::ALL.get(vr as usize).copied()
+    }
+    fn index(self) -> usize {
+        self.vr() as usize
+    }
+}
+
+/// Declares a model's variables: one line each, `Name => Variable::real("name")...`. Generates the enum
+/// (discriminant = value reference) and its [`VariableSet`] implementation.
+#[macro_export]
+macro_rules! variables {
+    ($(#[$meta:meta])* $vis:vis enum $name:ident { $($(#[$vmeta:meta])* $var:ident => $spec:expr),+ $(,)? }) => {
+        $(#[$meta])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        #[repr(u32)]
+        $vis enum $name { $($(#[$vmeta])* $var),+ }
+
+        impl $crate::VariableSet for $name {
+            const ALL: &'static [Self] = &[$($name::$var),+];
+            fn vr(self) -> u32 {
+                self as u32
+            }
+            fn spec(self) -> &'static $crate::Variable<Self> {
+                const SPECS: &[$crate::Variable<$name>] = &[$($spec),+];
+                &SPECS[self as usize]
+            }
+        }
+    };
+}
+
+/// Consistency rules of a variable table that the type system cannot express; the description writer
+/// and every model's tests call this.
+pub fn check_table<V: VariableSet>() -> Result<(), String> {
+    let mut names = std::collections::HashSet::new();
+    for (i, &v) in V::ALL.iter().enumerate() {
+        let s = v.spec();
+        if v.vr() as usize != i {
+            return Err(format!("{v:?}: value reference {} is not its position {i}", v.vr()));
+        }
+        if !names.insert(s.name) {
+            return Err(format!("variable name {:?} is declared twice", s.name));
+        }
+        if s.is_settable() && s.start.is_none() {
+            return Err(format!("{}: inputs and parameters need a start value", s.name));
+        }
+        if let (Some(start), Some(min), Some(max)) = (s.start, s.min, s.max) {
+            if !(min <= start && start <= max) {
+                return Err(format!("{}: start {start} outside [{min}, {max}]", s.name));
+            }
+        }
+        for d in s.output_dependencies {
+            if d.spec().causality != Causality::Input {
+                return Err(format!("{}: output dependency {} is not an input", s.name, d.spec().name));
+            }
+        }
+        for d in s.initial_dependencies {
+            if d.spec().initial != Initial::Exact {
+                return Err(format!("{}: initial dependency {} is not exact", s.name, d.spec().name));
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,74 @@
+//! `cargo syncfmu <command>`: the project's command line.
+
+mod models;
+mod package;
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(name = "syncfmu", version, about = "Synchronizing controller for switched unified chaotic systems, as FMI 2.0 FMUs")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Build every FMU in release mode and write DIR/<model>.fmu.
+    Package {
+        /// Output folder.
+        #[arg(long, default_value = "dist")]
+        out: PathBuf,
+    },
+    /// Print each model's modelDescription.xml, or check or rewrite the golden copies in modelDescription/.
+    Describe {
+        /// Fail if a golden copy differs from what the variable tables produce.
+        #[arg(long, conflicts_with = "write")]
+        check: bool,
+        /// Rewrite the golden copies.
+        #[arg(long)]
+        write: bool,
+    },
+}
+
+fn main() -> std::process::ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("syncfmu: error: {e:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Package { out } => {
+            for fmu in models::ALL {
+                let path = package::package(fmu, &out)?;
+                println!("wrote {}", path.display());
+            }
+        }
+        Command::Describe { check, write } => {
+            for fmu in models::ALL {
+                let xml = (fmu.model_description)();
+                let golden = models::golden_path(fmu);
+                if write {
+                    std::fs::write(&golden, &xml).with_context(|| format!("writing {}", golden.display()))?;
+                    println!("wrote {}", golden.display());
+                } else if check {
+                    let old = std::fs::read_to_string(&golden).with_context(|| format!("reading {}", golden.display()))?;
+                    if old != xml {
+                        bail!("{} differs from the variable table: run `cargo syncfmu describe --write`", golden.display());
+                    }
+                    println!("{} is up to date", golden.display());
+                } else {
+                    print!("{xml}");
+                }
+            }
+        }
+    }
+    Ok(())
+}

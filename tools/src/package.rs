@@ -1,0 +1,75 @@
+//! `syncfmu package`: build each model's binary in release mode and zip it into an .fmu.
+
+use crate::models::{workspace_root, Fmu};
+use anyhow::{bail, Context, Result};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The FMI platform folder and shared-library suffix of the machine we build on.
+fn platform() -> Result<(&'static str, &'static str)> {
+    match (std::env::consts::OS, std::env::consts::ARCH) {
+        ("linux", "x86_64") => Ok(("linux64", "so")),
+        ("windows", "x86_64") => Ok(("win64", "dll")),
+        ("macos", "x86_64") => Ok(("darwin64", "dylib")),
+        (os, arch) => bail!("no FMI 2.0 platform folder for {os}/{arch}"),
+    }
+}
+
+/// Builds the model's cdylib with its FMI exports and returns the library's path.
+fn build_binary(fmu: &Fmu) -> Result<PathBuf> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let output = Command::new(cargo)
+        .current_dir(workspace_root())
+        .args(["rustc", "--release", "--lib", "--crate-type", "cdylib", "--features", "fmi-export"])
+        .args(["-p", fmu.package, "--message-format", "json-render-diagnostics"])
+        .stderr(std::process::Stdio::inherit())
+        .output()
+        .with_context(|| format!("running cargo to build {}", fmu.package))?;
+    if !output.status.success() {
+        bail!("building {} failed (cargo's messages are above)", fmu.package);
+    }
+    let (_, suffix) = platform()?;
+    for line in String::from_utf8_lossy(&output.stdout).lines() {
+        let Ok(message) = serde_json::from_str::<serde_json::Value>(line) else { continue };
+        // Proc-macro dependencies are shared libraries too: take the cdylib of the model's own package.
+        let kinds = message["target"]["crate_types"].as_array().cloned().unwrap_or_default();
+        let lib_name = fmu.package.replace('-', "_");
+        if message["reason"] != "compiler-artifact"
+            || message["target"]["name"] != lib_name.as_str()
+            || !kinds.iter().any(|k| k == "cdylib")
+        {
+            continue;
+        }
+        let files = message["filenames"].as_array().into_iter().flatten();
+        if let Some(lib) = files.filter_map(|f| f.as_str()).find(|f| f.ends_with(&format!(".{suffix}"))) {
+            return Ok(PathBuf::from(lib));
+        }
+    }
+    bail!("cargo built {} but reported no .{suffix} library", fmu.package)
+}
+
+/// Writes `<out>/<identifier>.fmu` and returns its path.
+pub fn package(fmu: &Fmu, out: &Path) -> Result<PathBuf> {
+    let library = build_binary(fmu)?;
+    let (platform, suffix) = platform()?;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let path = out.join(format!("{}.fmu", fmu.identifier));
+    let binary = std::fs::read(&library).with_context(|| format!("reading {}", library.display()))?;
+    let entries: [(String, Vec<u8>); 3] = [
+        ("modelDescription.xml".into(), (fmu.model_description)().into_bytes()),
+        (format!("binaries/{platform}/{}.{suffix}", fmu.identifier), binary),
+        ("documentation/index.html".into(), (fmu.documentation)().into_bytes()),
+    ];
+    let file = std::fs::File::create(&path).with_context(|| format!("creating {}", path.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .unix_permissions(0o644);
+    for (name, bytes) in entries {
+        zip.start_file(name.as_str(), options).with_context(|| format!("adding {name} to {}", path.display()))?;
+        zip.write_all(&bytes)?;
+    }
+    zip.finish().with_context(|| format!("finishing {}", path.display()))?;
+    Ok(path)
+}
