@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="UnifiedChaoticSystem" guid="{52d5f2e6-87d8-55f4-9b8a-dc2a867c1240}" description="Unified chaotic system (Lorenz / Lü / Chen family) with additive control inputs" version="0.1.0" generationTool="syncfmu fmu-runtime 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="UnifiedChaoticSystem" guid="{672e5203-d8b6-55c1-9af6-30592838c91c}" description="Unified chaotic system (Lorenz / Lü / Chen family) with additive control inputs" version="0.1.0" generationTool="syncfmu fmu-runtime 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="UnifiedChaoticSystem" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1"/>
@@ -50,10 +50,10 @@
       <Integer start="0" min="0" max="1"/>
     </ScalarVariable>
     <ScalarVariable name="rel_tol" valueReference="11" description="Relative tolerance of the adaptive solver" causality="parameter" variability="fixed">
-      <Real start="1e-10" min="1e-14" max="0.01"/>
+      <Real start="1e-11" min="1e-14" max="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="abs_tol" valueReference="12" description="Absolute tolerance of the adaptive solver" causality="parameter" variability="fixed">
-      <Real start="1e-10" min="1e-16" max="1.0"/>
+      <Real start="1e-12" min="1e-16" max="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="fixed_step" valueReference="13" description="RK4 substep; the last substep of a communication step is shortened to end at t+h" causality="parameter" variability="fixed">
       <Real unit="s" start="0.001" min="1e-9" max="1.0"/>

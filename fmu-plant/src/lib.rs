@@ -26,9 +26,9 @@ variables! {
         Z => Variable::real("z").output(&[], &[Var::Z0]).describe("State z"),
         Solver => Variable::integer("solver").parameter(0.0).range(0.0, 1.0)
             .describe("0: error-controlled Dormand-Prince 5(4) (default); 1: classic RK4 with substeps of fixed_step"),
-        RelTol => Variable::real("rel_tol").parameter(1e-10).range(1e-14, 1e-2)
+        RelTol => Variable::real("rel_tol").parameter(1e-11).range(1e-14, 1e-2)
             .describe("Relative tolerance of the adaptive solver"),
-        AbsTol => Variable::real("abs_tol").parameter(1e-10).range(1e-16, 1.0)
+        AbsTol => Variable::real("abs_tol").parameter(1e-12).range(1e-16, 1.0)
             .describe("Absolute tolerance of the adaptive solver"),
         FixedStep => Variable::real("fixed_step").parameter(1e-3).range(1e-9, 1.0).unit("s")
             .describe("RK4 substep; the last substep of a communication step is shortened to end at t+h"),

@@ -14,6 +14,8 @@ pub mod logger;
 pub mod model;
 pub mod snapshot;
 pub mod state_machine;
+#[cfg(any(test, feature = "testing"))]
+pub mod testing;
 pub mod variable;
 
 pub use model::{Model, ModelInfo, StepFailure, Values};

@@ -1,0 +1,227 @@
+//! An importer for tests and benchmarks: drives a model through the same C functions the exported
+//! symbols forward to, and records what the FMU logs. Enabled by the `testing` feature.
+
+use crate::ffi;
+use crate::fmi2::*;
+use crate::model::Model;
+use std::ffi::{c_char, c_int, CStr, CString};
+use std::sync::Mutex;
+
+/// One message received by the logger callback.
+#[derive(Clone, Debug)]
+pub struct LogLine {
+    pub status: fmi2Status,
+    pub category: String,
+    pub message: String,
+}
+
+type Log = Mutex<Vec<LogLine>>;
+
+/// The logger the harness installs. Rust cannot define a C-variadic function, so it is declared with the
+/// one argument the runtime ever passes after the format ("%s", text) and called through the variadic
+/// pointer type: the same registers on x86-64 System V and AArch64 Linux, the platforms tests run on.
+unsafe extern "C" fn record(
+    env: fmi2ComponentEnvironment,
+    _instance: fmi2String,
+    status: fmi2Status,
+    category: fmi2String,
+    format: fmi2String,
+    text: *const c_char,
+) {
+    let log = &*(env as *const Log);
+    let format = CStr::from_ptr(format).to_string_lossy();
+    assert_eq!(format, "%s", "the runtime must pass its text through a \"%s\" format");
+    log.lock().unwrap().push(LogLine {
+        status,
+        category: CStr::from_ptr(category).to_string_lossy().into(),
+        message: CStr::from_ptr(text).to_string_lossy().into(),
+    });
+}
+
+pub fn callbacks(log: &Log) -> fmi2CallbackFunctions {
+    fmi2CallbackFunctions {
+        logger: Some(unsafe { std::mem::transmute::<*const (), fmi2CallbackLogger>(record as *const ()) }),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: log as *const Log as fmi2ComponentEnvironment,
+    }
+}
+
+/// One instance of model `M` and its log.
+pub struct Harness<M: Model> {
+    component: fmi2Component,
+    log: Box<Log>,
+    _model: std::marker::PhantomData<M>,
+}
+
+/// What fmi2Instantiate said when it refused.
+pub fn instantiate_refusal<M: Model>(name: &str, guid: &str, fmu_type: c_int) -> Option<Vec<LogLine>> {
+    let log: Box<Log> = Box::default();
+    let functions = callbacks(&log);
+    let (name, guid) = (CString::new(name).unwrap(), CString::new(guid).unwrap());
+    let c = unsafe { ffi::instantiate::<M>(name.as_ptr(), fmu_type, guid.as_ptr(), c"".as_ptr(), &functions, 0, 0) };
+    if c.is_null() {
+        Some(log.lock().unwrap().clone())
+    } else {
+        unsafe { ffi::free_instance::<M>(c) };
+        None
+    }
+}
+
+impl<M: Model> Harness<M> {
+    /// fmi2Instantiate with the right GUID; panics if refused.
+    pub fn new(name: &str) -> Self {
+        let log: Box<Log> = Box::default();
+        let functions = callbacks(&log);
+        let name = CString::new(name).unwrap();
+        let guid = CString::new(crate::description::guid::<M>()).unwrap();
+        let c = unsafe {
+            ffi::instantiate::<M>(
+                name.as_ptr(),
+                fmi2Type::fmi2CoSimulation as c_int,
+                guid.as_ptr(),
+                c"file:///nowhere".as_ptr(),
+                &functions,
+                0,
+                0,
+            )
+        };
+        assert!(!c.is_null(), "fmi2Instantiate refused: {:?}", log.lock().unwrap());
+        Harness { component: c, log, _model: std::marker::PhantomData }
+    }
+
+    pub fn component(&self) -> fmi2Component {
+        self.component
+    }
+
+    /// Everything logged so far; the log is emptied.
+    pub fn take_log(&self) -> Vec<LogLine> {
+        std::mem::take(&mut *self.log.lock().unwrap())
+    }
+
+    /// fmi2SetupExperiment (start 0, no stop time), enter and exit initialization mode.
+    pub fn initialize(&self) {
+        assert_eq!(self.setup(0.0, None), fmi2Status::fmi2OK);
+        assert_eq!(self.enter_initialization(), fmi2Status::fmi2OK);
+        assert_eq!(self.exit_initialization(), fmi2Status::fmi2OK);
+    }
+
+    pub fn setup(&self, start: f64, stop: Option<f64>) -> fmi2Status {
+        unsafe { ffi::setup_experiment::<M>(self.component, 0, 0.0, start, stop.is_some() as c_int, stop.unwrap_or(0.0)) }
+    }
+    pub fn enter_initialization(&self) -> fmi2Status {
+        unsafe { ffi::enter_initialization_mode::<M>(self.component) }
+    }
+    pub fn exit_initialization(&self) -> fmi2Status {
+        unsafe { ffi::exit_initialization_mode::<M>(self.component) }
+    }
+    pub fn step(&self, t: f64, h: f64) -> fmi2Status {
+        unsafe { ffi::do_step::<M>(self.component, t, h, 0) }
+    }
+    pub fn reset(&self) -> fmi2Status {
+        unsafe { ffi::reset::<M>(self.component) }
+    }
+    pub fn terminate(&self) -> fmi2Status {
+        unsafe { ffi::terminate::<M>(self.component) }
+    }
+    pub fn set_real(&self, vrs: &[u32], values: &[f64]) -> fmi2Status {
+        assert_eq!(vrs.len(), values.len());
+        unsafe { ffi::set_real::<M>(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+    pub fn set_integer(&self, vrs: &[u32], values: &[i32]) -> fmi2Status {
+        unsafe { ffi::set_integer::<M>(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+    pub fn set_boolean(&self, vrs: &[u32], values: &[bool]) -> fmi2Status {
+        let values: Vec<fmi2Boolean> = values.iter().map(|&b| b as fmi2Boolean).collect();
+        unsafe { ffi::set_boolean::<M>(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+    pub fn get_real(&self, vrs: &[u32]) -> (fmi2Status, Vec<f64>) {
+        let mut out = vec![f64::NAN; vrs.len()];
+        let status = unsafe { ffi::get_real::<M>(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        (status, out)
+    }
+    pub fn get_integer(&self, vrs: &[u32]) -> (fmi2Status, Vec<i32>) {
+        let mut out = vec![i32::MIN; vrs.len()];
+        let status = unsafe { ffi::get_integer::<M>(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        (status, out)
+    }
+    pub fn get_boolean(&self, vrs: &[u32]) -> (fmi2Status, Vec<bool>) {
+        let mut out = vec![-1; vrs.len()];
+        let status = unsafe { ffi::get_boolean::<M>(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        (status, out.into_iter().map(|b| b != 0).collect())
+    }
+    /// Reals that must be readable: panics on any status but OK.
+    pub fn reals(&self, vrs: &[u32]) -> Vec<f64> {
+        let (status, values) = self.get_real(vrs);
+        assert_eq!(status, fmi2Status::fmi2OK, "fmi2GetReal: {:?}", self.take_log());
+        values
+    }
+    pub fn last_successful_time(&self) -> (fmi2Status, f64) {
+        let mut t = f64::NAN;
+        let status = unsafe { ffi::get_real_status::<M>(self.component, status_kind::LAST_SUCCESSFUL_TIME, &mut t) };
+        (status, t)
+    }
+    pub fn terminated(&self) -> (fmi2Status, bool) {
+        let mut b = -1;
+        let status = unsafe { ffi::get_boolean_status::<M>(self.component, status_kind::TERMINATED, &mut b) };
+        (status, b == fmi2True)
+    }
+    pub fn get_state(&self) -> (fmi2Status, fmi2FMUstate) {
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        let status = unsafe { ffi::get_fmu_state::<M>(self.component, &mut state) };
+        (status, state)
+    }
+    pub fn set_state(&self, state: fmi2FMUstate) -> fmi2Status {
+        unsafe { ffi::set_fmu_state::<M>(self.component, state) }
+    }
+    pub fn free_state(&self, mut state: fmi2FMUstate) -> fmi2Status {
+        unsafe { ffi::free_fmu_state::<M>(self.component, &mut state) }
+    }
+    pub fn serialize(&self, state: fmi2FMUstate) -> (fmi2Status, Vec<u8>) {
+        let mut size = 0usize;
+        let status = unsafe { ffi::serialized_fmu_state_size::<M>(self.component, state, &mut size) };
+        if status != fmi2Status::fmi2OK {
+            return (status, vec![]);
+        }
+        let mut bytes = vec![0u8; size];
+        let status = unsafe { ffi::serialize_fmu_state::<M>(self.component, state, bytes.as_mut_ptr() as *mut fmi2Byte, size) };
+        (status, bytes)
+    }
+    pub fn deserialize(&self, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        let status = unsafe {
+            ffi::deserialize_fmu_state::<M>(self.component, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut state)
+        };
+        (status, state)
+    }
+    pub fn directional_derivative(&self, unknowns: &[u32], knowns: &[u32], dv_known: &[f64]) -> (fmi2Status, Vec<f64>) {
+        let mut out = vec![f64::NAN; unknowns.len()];
+        let status = unsafe {
+            ffi::get_directional_derivative::<M>(
+                self.component,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                knowns.as_ptr(),
+                knowns.len(),
+                dv_known.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        };
+        (status, out)
+    }
+    pub fn set_debug_logging(&self, on: bool, categories: &[&str]) -> fmi2Status {
+        let owned: Vec<CString> = categories.iter().map(|c| CString::new(*c).unwrap()).collect();
+        let pointers: Vec<fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
+        unsafe { ffi::set_debug_logging::<M>(self.component, on as c_int, pointers.len(), pointers.as_ptr()) }
+    }
+}
+
+impl<M: Model> Drop for Harness<M> {
+    fn drop(&mut self) {
+        unsafe { ffi::free_instance::<M>(self.component) };
+    }
+}
+
+// The instance and its log move to another thread together; FMI allows one thread at a time.
+unsafe impl<M: Model> Send for Harness<M> {}

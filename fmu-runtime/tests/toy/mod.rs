@@ -1,0 +1,62 @@
+//! A model small enough to check by hand: x' = -rate x (exact step), y = flag ? gain rate : 0.
+
+use fmu_runtime::{variables, Model, ModelInfo, StepFailure, Values, Variable};
+
+variables! {
+    pub enum Var {
+        Rate => Variable::real("rate").input(1.0).range(-10.0, 10.0).describe("decay rate"),
+        Gain => Variable::real("gain").parameter(2.0).tunable(),
+        Start => Variable::real("x_start").parameter(1.0),
+        Mode => Variable::integer("mode").parameter(0.0).tunable().range(0.0, 2.0)
+            .describe("1: the next step goes non-finite; 2: the next step panics"),
+        Flag => Variable::boolean("flag").input(1.0),
+        X => Variable::real("x").output(&[], &[Var::Start]),
+        Y => Variable::real("y").output(&[Var::Rate, Var::Flag], &[Var::Rate, Var::Flag, Var::Gain]),
+    }
+}
+
+pub struct Toy;
+
+impl Model for Toy {
+    type Var = Var;
+    const INFO: ModelInfo = ModelInfo {
+        identifier: "Toy",
+        description: "test model",
+        documentation_html: "<p>toy</p>",
+        default_stop_time: 1.0,
+        default_step_size: 0.1,
+    };
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
+
+    fn initialize(v: &mut Values<Var>) {
+        v.set_real(Var::X, v.real(Var::Start));
+    }
+    fn evaluate(v: &mut Values<Var>) {
+        let y = if v.boolean(Var::Flag) { v.real(Var::Gain) * v.real(Var::Rate) } else { 0.0 };
+        v.set_real(Var::Y, y);
+    }
+    fn do_step(v: &mut Values<Var>, _t: f64, h: f64) -> Result<(), StepFailure> {
+        match v.integer(Var::Mode) {
+            1 => {
+                v.set_real(Var::X, f64::NAN); // a half-done step the runtime must undo
+                Err(StepFailure("x became NaN".into()))
+            }
+            2 => panic!("toy model asked to panic"),
+            _ => {
+                v.set_real(Var::X, v.real(Var::X) * (-v.real(Var::Rate) * h).exp());
+                Ok(())
+            }
+        }
+    }
+    fn partial_derivative(v: &Values<Var>, unknown: Var, known: Var) -> Option<f64> {
+        match (unknown, known) {
+            (Var::Y, Var::Rate) => Some(if v.boolean(Var::Flag) { v.real(Var::Gain) } else { 0.0 }),
+            (Var::X, Var::Rate) => Some(0.0),
+            _ => None,
+        }
+    }
+}
+
+pub fn vr(v: Var) -> u32 {
+    v as u32
+}
