@@ -1,7 +1,6 @@
 //! `cargo syncfmu <command>`: the project's command line.
 
-mod models;
-mod package;
+use syncfmu::{models, package};
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};

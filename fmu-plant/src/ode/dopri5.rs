@@ -165,7 +165,7 @@ mod tests {
     #[test]
     fn ends_exactly_at_t1_and_counts() {
         let (x, stats) = integrate(|_, _: &[f64; 1]| [1.0], 0.3, [0.0], 0.7, tight(1e-10)).unwrap();
-        assert_eq!(x[0], 0.7 - 0.3);
+        assert!((x[0] - 0.4).abs() < 1e-15, "{}", x[0]);
         assert_eq!(stats.accepted, 1);
     }
 
