@@ -224,8 +224,8 @@ unsafe fn set<M: Model, T: Copy>(
 ) -> fmi2Status {
     with_instance::<M>(c, call, |inst| {
         let vrs = slice(vr, n).ok_or_else(|| null("vr[]"))?;
-        let values: Vec<f64> = slice(value, n).ok_or_else(|| null("value[]"))?.iter().map(|&x| convert(x)).collect();
-        inst.set(ty, vrs, &values)
+        let values = slice(value, n).ok_or_else(|| null("value[]"))?;
+        inst.set(ty, vrs, |i| convert(values[i]))
     })
 }
 

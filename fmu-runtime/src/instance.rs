@@ -151,10 +151,12 @@ impl<M: Model> Instance<M> {
 
     /// Reads variables of one type into `out` (converted by `convert`). Nothing is written on error.
     pub fn get<T>(&mut self, ty: Type, vrs: &[u32], out: &mut [T], convert: impl Fn(f64) -> T) -> Outcome {
-        let vars = vrs.iter().map(|&vr| self.variable(vr, ty)).collect::<Result<Vec<_>, _>>()?;
+        for &vr in vrs {
+            self.variable(vr, ty)?;
+        }
         self.refresh();
-        for (slot, v) in out.iter_mut().zip(vars) {
-            *slot = convert(self.values.real(v));
+        for (slot, &vr) in out.iter_mut().zip(vrs) {
+            *slot = convert(self.values.as_slice()[vr as usize]);
         }
         Ok(())
     }
@@ -162,7 +164,7 @@ impl<M: Model> Instance<M> {
     /// Why this variable may not take this value now, if it may not.
     fn reject(&self, v: M::Var, value: f64) -> Option<String> {
         let s = v.spec();
-        let shown = s.format_value(value);
+        let shown = || s.format_value(value);
         if !s.is_settable() {
             return Some(format!("{} cannot be set: its causality is {}", s.name, s.causality.fmi_name()));
         }
@@ -171,35 +173,35 @@ impl<M: Model> Instance<M> {
             && s.variability == Variability::Fixed
         {
             return Some(format!(
-                "{} is a fixed parameter: it can only be set before fmi2ExitInitializationMode (value {shown})",
-                s.name
+                "{} is a fixed parameter: it can only be set before fmi2ExitInitializationMode (value {})",
+                s.name,
+                shown()
             ));
         }
         if s.ty == Type::Real && !value.is_finite() {
-            return Some(format!("{} = {shown} is not a finite number", s.name));
+            return Some(format!("{} = {} is not a finite number", s.name, shown()));
         }
         let below = s.min.is_some_and(|min| value < min);
         let above = s.max.is_some_and(|max| value > max);
         if below || above {
             let min = s.min.map_or("-inf".into(), |m| s.format_value(m));
             let max = s.max.map_or("inf".into(), |m| s.format_value(m));
-            return Some(format!("{} = {shown} is outside its range [{min}, {max}]", s.name));
+            return Some(format!("{} = {} is outside its range [{min}, {max}]", s.name, shown()));
         }
         None
     }
 
-    /// Writes variables of one type: all of them or, if any is rejected, none.
-    pub fn set(&mut self, ty: Type, vrs: &[u32], values: &[f64]) -> Outcome {
-        let mut checked = Vec::with_capacity(vrs.len());
-        for (&vr, &value) in vrs.iter().zip(values) {
+    /// Writes variables of one type, `value(i)` for `vrs[i]`: all of them or, if any is rejected, none.
+    /// Two passes (check all, then write) keep the hot path free of allocations.
+    pub fn set(&mut self, ty: Type, vrs: &[u32], value: impl Fn(usize) -> f64) -> Outcome {
+        for (i, &vr) in vrs.iter().enumerate() {
             let v = self.variable(vr, ty)?;
-            if let Some(why) = self.reject(v, value) {
+            if let Some(why) = self.reject(v, value(i)) {
                 return Err(error(why));
             }
-            checked.push((v, value));
         }
-        for (v, value) in checked {
-            *self.values.slot_mut(v.index()) = value;
+        for (i, &vr) in vrs.iter().enumerate() {
+            *self.values.slot_mut(vr as usize) = value(i);
         }
         self.dirty = true;
         Ok(())

@@ -1,0 +1,32 @@
+"""Shared fixtures: the packaged FMUs (built by `cargo syncfmu package`, see tools/test.sh)."""
+
+import os
+import pathlib
+
+import pytest
+from fmpy import extract, read_model_description
+
+REPO = pathlib.Path(__file__).resolve().parent.parent
+DIST = pathlib.Path(os.environ.get("SYNCFMU_DIST", REPO / "dist"))
+
+
+def fmu_path(identifier: str) -> pathlib.Path:
+    path = DIST / f"{identifier}.fmu"
+    if not path.is_file():
+        pytest.fail(f"{path} is missing: run `cargo syncfmu package` first (tools/test.sh does)")
+    return path
+
+
+class Unzipped:
+    """An FMU extracted once per test session, with its model description."""
+
+    def __init__(self, identifier: str, tmp: pathlib.Path):
+        self.path = fmu_path(identifier)
+        self.directory = extract(str(self.path), unzipdir=str(tmp / identifier))
+        self.description = read_model_description(self.directory)
+        self.vr = {v.name: v.valueReference for v in self.description.modelVariables}
+
+
+@pytest.fixture(scope="session")
+def plant(tmp_path_factory) -> Unzipped:
+    return Unzipped("UnifiedChaoticSystem", tmp_path_factory.mktemp("fmus"))

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Sets up this checkout on a fresh Debian 12 machine (as root) or checks that it is set up: the Debian
+# packages the build needs, the Rust toolchain, and the pinned Python environment in .venv.
+# Safe to run again: it installs only what is missing.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+cd "$root"
+
+say() { printf 'setup: %s\n' "$*" >&2; }
+
+# Debian packages the project builds against (none beyond a C toolchain for now).
+apt_packages=(gcc pkg-config)
+python=${PYTHON:-python3}
+# Debian's own Python needs its venv module as a package; a pyenv or source build has it.
+if ! "$python" -c 'import ensurepip, venv' >/dev/null 2>&1; then
+    apt_packages+=("python3-venv")
+fi
+missing=()
+for p in "${apt_packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+    say "installing Debian packages: ${missing[*]}"
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+if ! command -v cargo >/dev/null 2>&1; then
+    [ -x "$HOME/.cargo/bin/cargo" ] && export PATH="$HOME/.cargo/bin:$PATH"
+fi
+command -v cargo >/dev/null 2>&1 || { say "error: cargo not found; install Rust with rustup first"; exit 1; }
+
+# The Python environment: rebuilt whenever tests/requirements.txt changes.
+requirements="$root/tests/requirements.txt"
+stamp="$root/.venv/.requirements.txt"
+if [ ! -x "$root/.venv/bin/python" ] || ! cmp -s "$requirements" "$stamp"; then
+    say "creating .venv with the pinned packages of tests/requirements.txt"
+    rm -rf "$root/.venv"
+    "$python" -m venv "$root/.venv"
+    "$root/.venv/bin/python" -m pip install --quiet --disable-pip-version-check -r "$requirements"
+    cp "$requirements" "$stamp"
+fi

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Every test: Rust (release mode: the numerics are heavy), the golden model descriptions, then the FMUs
+# packaged and co-simulated by fmpy against scipy references.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+cd "$root"
+tools/scripts/setup.sh
+export PATH="$HOME/.cargo/bin:$PATH"
+
+cargo test --release --workspace
+cargo syncfmu describe --check
+cargo syncfmu package --out dist
+.venv/bin/python -m pytest tests
