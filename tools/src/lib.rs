@@ -1,5 +1,6 @@
-//! The offline side of the project: packaging FMUs, checking their descriptions (and, as the project
-//! grows, gain design and co-simulation). `main.rs` is the command line over these modules.
+//! The offline side of the project: gain design and its certificates ([`design`]), packaging FMUs
+//! ([`package`]) and checking their descriptions ([`models`]). `main.rs` is the command line over these.
 
+pub mod design;
 pub mod models;
 pub mod package;

@@ -1,5 +1,7 @@
 //! `cargo syncfmu <command>`: the project's command line.
 
+mod cli_gains;
+
 use syncfmu::{models, package};
 
 use anyhow::{bail, Context, Result};
@@ -30,6 +32,12 @@ enum Command {
         #[arg(long)]
         write: bool,
     },
+    /// Design the controller gain K by LMIs (clarabel) and check its certificate independently.
+    /// Exit codes: 3 infeasible, 4 certificate check failed (nothing written in either case).
+    Design(cli_gains::DesignArgs),
+    /// Find the best Lyapunov certificate of a given gain on the box and the segment, and its h_max.
+    /// Exit code 4 if the chosen polytope does not certify it.
+    VerifyGains(cli_gains::VerifyArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -37,13 +45,16 @@ fn main() -> std::process::ExitCode {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("syncfmu: error: {e:#}");
-            std::process::ExitCode::FAILURE
+            let code = e.downcast_ref::<cli_gains::Exit>().map_or(1, |exit| exit.code);
+            std::process::ExitCode::from(code)
         }
     }
 }
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
+        Command::Design(args) => cli_gains::design(args)?,
+        Command::VerifyGains(args) => cli_gains::verify(args)?,
         Command::Package { out } => {
             for fmu in models::ALL {
                 let path = package::package(fmu, &out)?;

@@ -1,0 +1,66 @@
+//! The synchronizing control law (paper eq. 10 with eq. 13): a nonlinear part that cancels the error
+//! dynamics' state-dependent terms, plus linear feedback K e distributed to all three states by
+//! B = [1, 1, 1]^T. With u applied continuously, e' = (A(alpha) + B K) e exactly.
+
+pub type State = [f64; 3];
+
+/// e = slave - master.
+pub fn error(master: &State, slave: &State) -> State {
+    [slave[0] - master[0], slave[1] - master[1], slave[2] - master[2]]
+}
+
+/// u = [0, z_m e1 + x_s e3, -y_m e1 - x_s e2] + (k . e) [1, 1, 1].
+pub fn control(k: &[f64; 3], master: &State, slave: &State) -> State {
+    let e = error(master, slave);
+    let [_, ym, zm] = *master;
+    let xs = slave[0];
+    let linear = k[0] * e[0] + k[1] * e[1] + k[2] * e[2];
+    [linear, zm * e[0] + xs * e[2] + linear, -ym * e[0] - xs * e[1] + linear]
+}
+
+pub fn norm(e: &State) -> f64 {
+    (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The unified system's right-hand side, restated here so the test does not lean on the plant.
+    fn f(alpha: f64, s: &State, u: &State) -> State {
+        let [x, y, z] = *s;
+        [
+            (25.0 * alpha + 10.0) * (y - x) + u[0],
+            (28.0 - 35.0 * alpha) * x + (29.0 * alpha - 1.0) * y - x * z + u[1],
+            x * y - (alpha + 8.0) / 3.0 * z + u[2],
+        ]
+    }
+
+    #[test]
+    fn closed_loop_error_dynamics_are_exactly_linear() {
+        // e' = f(s, u) - f(m, 0) must equal (A(alpha) + B K) e for any states.
+        let k = [-3.0, -20.0, 0.5];
+        for (alpha, m, s) in [(0.0, [1.0, -2.0, 30.0], [4.0, 5.0, 6.0]), (0.8, [-10.0, 7.0, 20.0], [3.0, -1.0, 40.0])] {
+            let e = error(&m, &s);
+            let fs = f(alpha, &s, &control(&k, &m, &s));
+            let fm = f(alpha, &m, &[0.0; 3]);
+            let de = [fs[0] - fm[0], fs[1] - fm[1], fs[2] - fm[2]];
+            let a = 25.0 * alpha + 10.0;
+            let ke: f64 = k.iter().zip(&e).map(|(k, e)| k * e).sum();
+            let linear = [
+                -a * e[0] + a * e[1] + ke,
+                (28.0 - 35.0 * alpha) * e[0] + (29.0 * alpha - 1.0) * e[1] + ke,
+                -(alpha + 8.0) / 3.0 * e[2] + ke,
+            ];
+            for i in 0..3 {
+                assert!((de[i] - linear[i]).abs() < 1e-12 * (1.0 + linear[i].abs()), "{i}: {de:?} vs {linear:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn no_error_no_control() {
+        let m = [3.0, 4.0, 5.0];
+        assert_eq!(control(&[1.0, 2.0, 3.0], &m, &m), [0.0; 3]);
+    }
+}

@@ -1,0 +1,3 @@
+//! `SyncController`: the paper's synchronizing state feedback. The law is in [`law`].
+
+pub mod law;

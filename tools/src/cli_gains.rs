@@ -1,0 +1,217 @@
+//! `syncfmu design` and `syncfmu verify-gains`.
+
+use anyhow::{bail, Result};
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
+use syncfmu::design::error_dynamics::Polytope;
+use syncfmu::design::gain_file::{GainFile, PolytopeCertificate};
+use syncfmu::design::lyapunov;
+use syncfmu::design::sampled;
+use syncfmu::design::synthesis::{self, best_lyapunov, Failure, Objective, Request, SolverRecord};
+
+/// A failure with its own exit code.
+#[derive(Debug)]
+pub struct Exit {
+    pub code: u8,
+    pub message: String,
+}
+
+impl std::fmt::Display for Exit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for Exit {}
+
+/// The LMIs have no solution.
+pub const EXIT_INFEASIBLE: u8 = 3;
+/// A solution was found but the independent check refused it.
+pub const EXIT_CHECK_FAILED: u8 = 4;
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum ObjectiveName {
+    Feasibility,
+    MinGain,
+    MaxDecay,
+}
+
+#[derive(Args)]
+pub struct DesignArgs {
+    /// The polytope that contains A(alpha): the paper's 32-vertex box, or the exact segment.
+    #[arg(long, value_enum, default_value = "box")]
+    polytope: Polytope,
+    /// feasibility: the paper's problem; min-gain: smallest ||K|| bound for --decay; max-decay: largest
+    /// certified decay rate under --max-gain.
+    #[arg(long, value_enum, default_value = "feasibility")]
+    objective: ObjectiveName,
+    /// Required decay rate lambda (1/s) for min-gain.
+    #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
+    decay: f64,
+    /// Bound on ||Ka|| (>= ||K||) for max-decay.
+    #[arg(long, default_value_t = 100.0, allow_hyphen_values = true)]
+    max_gain: f64,
+    /// Conditioning cap: I <= Y <= kappa I (min-gain, max-decay).
+    #[arg(long, default_value_t = 1e3, allow_hyphen_values = true)]
+    kappa: f64,
+    /// Also design for co-simulation with this communication step (s), u held over each step.
+    #[arg(long, allow_hyphen_values = true)]
+    comm_step: Option<f64>,
+    /// Write the gain file here (JSON).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+pub struct VerifyArgs {
+    /// The gain as K1,K2,K3 (instead of a gain file).
+    #[arg(long, value_parser = parse_gain, allow_hyphen_values = true, conflicts_with = "file")]
+    k: Option<[f64; 3]>,
+    /// A gain file to verify.
+    #[arg(required_unless_present = "k")]
+    file: Option<PathBuf>,
+    /// The polytope of the reported certificate (default: the gain file's, else box).
+    #[arg(long, value_enum)]
+    polytope: Option<Polytope>,
+    /// Conditioning cap of the Lyapunov matrix: I <= P <= kappa I.
+    #[arg(long, default_value_t = 1e5, allow_hyphen_values = true)]
+    kappa: f64,
+    /// Write a gain file with the best certificate found.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+fn parse_gain(s: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        return Err(format!("expected three numbers K1,K2,K3, got {} in {s:?}", parts.len()));
+    }
+    let mut k = [0.0; 3];
+    for (i, p) in parts.iter().enumerate() {
+        k[i] = p.parse::<f64>().map_err(|_| format!("K{} = {p:?} is not a number", i + 1))?;
+        if !k[i].is_finite() {
+            return Err(format!("K{} = {p:?} is not finite", i + 1));
+        }
+    }
+    Ok(k)
+}
+
+fn command_line() -> String {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    format!("cargo syncfmu {}", args.join(" "))
+}
+
+fn positive(name: &str, value: f64) -> Result<()> {
+    if !(value.is_finite() && value > 0.0) {
+        bail!("--{name} = {value} must be a positive number");
+    }
+    Ok(())
+}
+
+/// The best certificate of K on each polytope (an LMI in P per polytope), checked independently.
+fn certificates(k: &[f64; 3], kappa: f64, record: &mut SolverRecord) -> Vec<(PolytopeCertificate, Option<nalgebra::Matrix3<f64>>)> {
+    [Polytope::Box, Polytope::Segment]
+        .into_iter()
+        .map(|polytope| {
+            let (p, r) = best_lyapunov(k, polytope, kappa);
+            record.solves += r.solves;
+            record.iterations += r.iterations;
+            record.solve_time_s += r.solve_time_s;
+            let check = p.map(|p| lyapunov::check(k, &p, polytope)).filter(|c| c.is_valid());
+            let cert = PolytopeCertificate {
+                polytope,
+                certified: check.is_some(),
+                decay_rate: check.as_ref().map(|c| c.decay_rate),
+                eig_p: check.as_ref().map(|c| c.eig_p),
+            };
+            let certified = cert.certified;
+            (cert, p.filter(|_| certified))
+        })
+        .collect()
+}
+
+fn finish(file: &GainFile, out: &Option<PathBuf>) -> Result<()> {
+    print!("{}", file.summary());
+    if let Some(path) = out {
+        file.write(path)?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+pub fn design(args: DesignArgs) -> Result<()> {
+    if !(args.decay.is_finite() && args.decay >= 0.0) {
+        bail!("--decay = {} must be a non-negative number", args.decay);
+    }
+    positive("max-gain", args.max_gain)?;
+    if !(args.kappa.is_finite() && args.kappa >= 1.0) {
+        bail!("--kappa = {} must be at least 1", args.kappa);
+    }
+    if let Some(h) = args.comm_step {
+        positive("comm-step", h)?;
+    }
+    let objective = match args.objective {
+        ObjectiveName::Feasibility => Objective::Feasibility,
+        ObjectiveName::MinGain => Objective::MinGain { decay: args.decay },
+        ObjectiveName::MaxDecay => Objective::MaxDecay { max_gain: args.max_gain },
+    };
+    let request = Request { polytope: args.polytope, objective, kappa: args.kappa, comm_step: args.comm_step };
+    let designed = synthesis::design(&request).map_err(|e| match e {
+        Failure::Infeasible(why) => {
+            Exit { code: EXIT_INFEASIBLE, message: format!("infeasible: {why}; nothing was written") }.into()
+        }
+        Failure::Solver(why) => anyhow::anyhow!("{why}; nothing was written"),
+    })?;
+    // The independent check: a design it refuses is not written.
+    let check = lyapunov::check(&designed.k, &designed.p, args.polytope);
+    if let Some(why) = check.failure() {
+        return Err(Exit { code: EXIT_CHECK_FAILED, message: format!("certificate check failed: {why}; nothing was written") }.into());
+    }
+    if let Some(h) = args.comm_step {
+        let (radius, alpha) = sampled::worst_radius(&designed.k, h, &syncfmu::design::error_dynamics::alpha_grid(sampled::GRID_POINTS));
+        if radius >= 1.0 {
+            return Err(Exit {
+                code: EXIT_CHECK_FAILED,
+                message: format!("check failed: the linear sampled loop at h = {h} has spectral radius {radius:.6} >= 1 at alpha = {alpha}; nothing was written"),
+            }
+            .into());
+        }
+    }
+    let mut solver = designed.solver.clone();
+    let polytopes = certificates(&designed.k, args.kappa.max(1e5), &mut SolverRecord::default()).into_iter().map(|(c, _)| c).collect();
+    solver.status = designed.solver.status.clone();
+    let file = GainFile::new(designed.k, &designed.p, args.polytope, polytopes, args.comm_step, solver, command_line());
+    finish(&file, &args.out)
+}
+
+pub fn verify(args: VerifyArgs) -> Result<()> {
+    positive("kappa", args.kappa)?;
+    let (k, polytope, comm_step) = match (&args.k, &args.file) {
+        (Some(k), _) => (*k, args.polytope.unwrap_or(Polytope::Box), None),
+        (None, Some(path)) => {
+            let file = GainFile::read(path)?;
+            (file.k, args.polytope.unwrap_or(file.certificate.polytope), file.sampled.map(|s| s.comm_step_s))
+        }
+        (None, None) => bail!("give --k K1,K2,K3 or a gain file"),
+    };
+    let mut record = SolverRecord::default();
+    let certs = certificates(&k, args.kappa, &mut record);
+    record.solver = "clarabel 0.11".into();
+    let (chosen, p) = certs.iter().find(|(c, _)| c.polytope == polytope).cloned().expect("both polytopes analysed");
+    record.status = if chosen.certified { "certified".into() } else { "not certified".into() };
+    let Some(p) = p else {
+        for (c, _) in &certs {
+            println!("  {:<8} {}", c.polytope.name(), if c.certified { format!("certified, decay rate {:.4} /s", c.decay_rate.unwrap()) } else { "not certified".into() });
+        }
+        let h = sampled::h_max(&k);
+        println!("  h_max    {}", h.map_or("unstable at every step".into(), |h| format!("{:.4} ms", h * 1e3)));
+        return Err(Exit {
+            code: EXIT_CHECK_FAILED,
+            message: format!("no Lyapunov matrix certifies K = {k:?} on the {} polytope", polytope.name()),
+        }
+        .into());
+    };
+    let polytopes = certs.into_iter().map(|(c, _)| c).collect();
+    let file = GainFile::new(k, &p, polytope, polytopes, comm_step, record, command_line());
+    finish(&file, &args.out)
+}
