@@ -60,6 +60,10 @@ pub struct DesignArgs {
     /// Write the gain file here (JSON).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Also find the best Lyapunov matrix for the designed K on the box and on the segment (as
+    /// verify-gains does; a few dozen more solves). Without it, the design's own P is checked on both.
+    #[arg(long)]
+    analyse: bool,
 }
 
 #[derive(Args)]
@@ -130,6 +134,22 @@ fn certificates(k: &[f64; 3], kappa: f64, record: &mut SolverRecord) -> Vec<(Pol
         .collect()
 }
 
+/// The design's own P checked on each polytope: no solves.
+fn own_certificates(k: &[f64; 3], p: &nalgebra::Matrix3<f64>) -> Vec<PolytopeCertificate> {
+    [Polytope::Box, Polytope::Segment]
+        .into_iter()
+        .map(|polytope| {
+            let c = lyapunov::check(k, p, polytope);
+            PolytopeCertificate {
+                polytope,
+                certified: c.is_valid(),
+                decay_rate: c.is_valid().then_some(c.decay_rate),
+                eig_p: c.is_valid().then_some(c.eig_p),
+            }
+        })
+        .collect()
+}
+
 fn finish(file: &GainFile, out: &Option<PathBuf>) -> Result<()> {
     print!("{}", file.summary());
     if let Some(path) = out {
@@ -177,10 +197,13 @@ pub fn design(args: DesignArgs) -> Result<()> {
             .into());
         }
     }
-    let mut solver = designed.solver.clone();
-    let polytopes = certificates(&designed.k, args.kappa.max(1e5), &mut SolverRecord::default()).into_iter().map(|(c, _)| c).collect();
-    solver.status = designed.solver.status.clone();
-    let file = GainFile::new(designed.k, &designed.p, args.polytope, polytopes, args.comm_step, solver, command_line());
+    let polytopes = if args.analyse {
+        certificates(&designed.k, args.kappa.max(1e5), &mut SolverRecord::default()).into_iter().map(|(c, _)| c).collect()
+    } else {
+        own_certificates(&designed.k, &designed.p)
+    };
+    let file =
+        GainFile::new(designed.k, &designed.p, args.polytope, polytopes, args.comm_step, designed.solver.clone(), command_line());
     finish(&file, &args.out)
 }
 

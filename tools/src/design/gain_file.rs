@@ -12,7 +12,8 @@ use std::path::Path;
 
 pub const FORMAT: &str = "syncfmu-gains/1";
 
-/// The best certificate of this gain on one polytope (its own P, found for the fixed K).
+/// A certificate of this gain on one polytope: the design's own P, or (verify-gains, design --analyse)
+/// the best P found for the fixed K.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PolytopeCertificate {
     pub polytope: Polytope,
@@ -195,7 +196,7 @@ impl GainFile {
             c.grid_worst_lyapunov_eigenvalue
         ));
         for pc in &self.polytopes {
-            line(&mut s, &format!("best P on {}", pc.polytope.name()), match pc.decay_rate {
+            line(&mut s, &format!("on {}", pc.polytope.name()), match pc.decay_rate {
                 Some(d) if pc.certified => format!("certified, decay rate {d:.4} /s"),
                 _ => "not certified".into(),
             });
