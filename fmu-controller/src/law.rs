@@ -64,3 +64,49 @@ mod tests {
         assert_eq!(control(&[1.0, 2.0, 3.0], &m, &m), [0.0; 3]);
     }
 }
+
+/// d(u1, u2, u3) / d(xm, ym, zm, xs, ys, zs): the Jacobian of [`control`], for directional derivatives.
+pub fn control_jacobian(k: &[f64; 3], master: &State, slave: &State) -> [[f64; 6]; 3] {
+    let e = error(master, slave);
+    let [_, ym, zm] = *master;
+    let xs = slave[0];
+    // d(k.e): -k w.r.t. the master, +k w.r.t. the slave.
+    let linear = [-k[0], -k[1], -k[2], k[0], k[1], k[2]];
+    // u2 - k.e = zm e1 + xs e3, u3 - k.e = -ym e1 - xs e2, with e = s - m.
+    let u2 = [-zm, 0.0, e[0] - xs, zm + e[2], 0.0, xs];
+    let u3 = [ym, -e[0] + xs, 0.0, -ym - e[1], -xs, 0.0];
+    let mut j = [linear; 3];
+    for c in 0..6 {
+        j[1][c] += u2[c];
+        j[2][c] += u3[c];
+    }
+    j
+}
+
+#[cfg(test)]
+mod jacobian_tests {
+    use super::*;
+
+    #[test]
+    fn jacobian_matches_central_differences() {
+        let k = [-8.4, -40.0, -0.28];
+        let (m, s) = ([1.5, -2.0, 30.0], [4.0, 5.5, 21.0]);
+        let j = control_jacobian(&k, &m, &s);
+        for c in 0..6 {
+            let d = 1e-6;
+            let (mut mp, mut sp, mut mm, mut sm) = (m, s, m, s);
+            if c < 3 {
+                mp[c] += d;
+                mm[c] -= d;
+            } else {
+                sp[c - 3] += d;
+                sm[c - 3] -= d;
+            }
+            let (up, um) = (control(&k, &mp, &sp), control(&k, &mm, &sm));
+            for r in 0..3 {
+                let fd = (up[r] - um[r]) / (2.0 * d);
+                assert!((fd - j[r][c]).abs() < 1e-6, "du{}/d{c}: {fd} vs {}", r + 1, j[r][c]);
+            }
+        }
+    }
+}

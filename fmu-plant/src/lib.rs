@@ -55,7 +55,7 @@ impl Model for UnifiedChaoticSystem {
         default_step_size: 1e-3,
     };
 
-    fn initialize(v: &mut Values<Var>) {
+    fn initialize(v: &mut Values<Var>, _t: f64) {
         for (state, initial) in STATE.into_iter().zip(INITIAL) {
             v.set_real(state, v.real(initial));
         }

@@ -222,8 +222,15 @@ fn unknown<V: VariableSet>(v: V, deps: &[V]) -> UnknownElement {
     UnknownElement { index: index_of(v), dependencies }
 }
 
-fn scalar_variable<V: VariableSet>(v: V) -> ScalarVariable {
-    let s: &Variable<V> = v.spec();
+/// Start values that replace the table's, for values fixed when a binary is built (the controller's gain).
+pub type Starts<'a, V> = &'a [(V, f64)];
+
+fn scalar_variable<V: VariableSet>(v: V, starts: Starts<V>) -> ScalarVariable {
+    let mut spec: Variable<V> = *v.spec();
+    if let Some((_, start)) = starts.iter().find(|(w, _)| *w == v) {
+        spec.start = Some(*start);
+    }
+    let s = &spec;
     let int = |x: Option<f64>| x.map(|x| x as i32);
     let ty = match s.ty {
         Type::Real => TypeElement::Real(RealAttributes {
@@ -260,7 +267,7 @@ fn units<V: VariableSet>() -> UnitDefinitions {
     UnitDefinitions { units }
 }
 
-fn document<M: Model>(guid: String) -> FmiModelDescription {
+fn document<M: Model>(guid: String, starts: Starts<M::Var>) -> FmiModelDescription {
     let all = M::Var::ALL;
     let outputs: Vec<M::Var> = all.iter().copied().filter(|v| v.spec().causality == Causality::Output).collect();
     FmiModelDescription {
@@ -294,7 +301,7 @@ fn document<M: Model>(guid: String) -> FmiModelDescription {
             stop: M::INFO.default_stop_time,
             step: M::INFO.default_step_size,
         },
-        model_variables: ModelVariables { variables: all.iter().map(|&v| scalar_variable(v)).collect() },
+        model_variables: ModelVariables { variables: all.iter().map(|&v| scalar_variable(v, starts)).collect() },
         model_structure: ModelStructure {
             outputs: Unknowns { unknowns: outputs.iter().map(|&v| unknown(v, v.spec().output_dependencies)).collect() },
             initial_unknowns: Unknowns {
@@ -315,16 +322,27 @@ fn render(doc: &FmiModelDescription) -> String {
 
 /// The GUID of a model: a version-5 UUID of its description written with an empty GUID.
 pub fn guid<M: Model>() -> String {
+    guid_with::<M>(&[])
+}
+
+/// The GUID of the description with these start values in place of the table's.
+pub fn guid_with<M: Model>(starts: Starts<M::Var>) -> String {
     let namespace = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, b"syncfmu.fmu-runtime");
-    let text = render(&document::<M>(String::new()));
+    let text = render(&document::<M>(String::new(), starts));
     format!("{{{}}}", uuid::Uuid::new_v5(&namespace, text.as_bytes()))
 }
 
 /// The complete modelDescription.xml of a model. Panics if the table breaks a rule of
 /// [`check_table`](crate::variable::check_table): that is a bug of the model, found by its tests.
 pub fn model_description<M: Model>() -> String {
+    model_description_with::<M>(&[])
+}
+
+/// The modelDescription.xml of a binary built with these start values (its own table then holds them,
+/// so its GUID is this description's).
+pub fn model_description_with<M: Model>(starts: Starts<M::Var>) -> String {
     if let Err(e) = crate::variable::check_table::<M::Var>() {
         panic!("{}: invalid variable table: {e}", M::INFO.identifier);
     }
-    render(&document::<M>(guid::<M>()))
+    render(&document::<M>(guid_with::<M>(starts), starts))
 }

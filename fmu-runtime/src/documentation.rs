@@ -8,10 +8,19 @@ fn escape(s: &str) -> String {
 }
 
 pub fn index_html<M: Model>() -> String {
+    index_html_with::<M>(&[])
+}
+
+/// The page of a binary built with these start values (see `description::model_description_with`).
+pub fn index_html_with<M: Model>(starts: crate::description::Starts<M::Var>) -> String {
     let info = &M::INFO;
     let mut rows = String::new();
     for &v in M::Var::ALL {
-        let s = v.spec();
+        let mut spec = *v.spec();
+        if let Some((_, start)) = starts.iter().find(|(w, _)| *w == v) {
+            spec.start = Some(*start);
+        }
+        let s = &spec;
         let show = |x: Option<f64>| x.map_or(String::new(), |x| s.format_value(x));
         rows.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
@@ -52,6 +61,6 @@ FMU states can be saved, restored and serialized. Log categories: <code>logStatu
         id = escape(info.identifier),
         description = escape(info.description),
         body = info.documentation_html,
-        guid = crate::description::guid::<M>(),
+        guid = crate::description::guid_with::<M>(starts),
     )
 }

@@ -81,9 +81,9 @@ impl<M: Model> Instance<M> {
     fn refresh(&mut self) {
         if self.dirty {
             if self.state == State::InitializationMode {
-                M::initialize(&mut self.values);
+                M::initialize(&mut self.values, self.time);
             }
-            M::evaluate(&mut self.values);
+            M::evaluate(&mut self.values, self.time);
             self.dirty = false;
         }
     }
@@ -111,6 +111,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn exit_initialization_mode(&mut self) -> Outcome {
+        M::validate(&self.values).map_err(error)?;
         self.dirty = true;
         self.refresh();
         self.state = State::StepComplete;

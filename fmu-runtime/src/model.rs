@@ -75,11 +75,18 @@ pub trait Model: 'static {
     /// Derives the calculated values from start values and parameters during initialization
     /// (e.g. a state from its initial-value parameter). Called before any get in initialization mode
     /// that follows a set, and on leaving initialization mode.
-    fn initialize(_values: &mut Values<Self::Var>) {}
+    fn initialize(_values: &mut Values<Self::Var>, _t: f64) {}
 
-    /// Recomputes outputs with direct feedthrough from the current inputs; called before a get that
-    /// follows a set or a step.
-    fn evaluate(_values: &mut Values<Self::Var>) {}
+    /// Checks the parameters together, on leaving initialization mode (ranges of single values are
+    /// checked from the table on every set). An `Err` names the parameters and values; the call then
+    /// returns fmi2Error and the instance stays in initialization mode.
+    fn validate(_values: &Values<Self::Var>) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Recomputes outputs at time t: those with direct feedthrough from the current inputs, those that
+    /// are functions of time. Called before a get that follows a set or a step.
+    fn evaluate(_values: &mut Values<Self::Var>, _t: f64) {}
 
     /// Advances the model from `t` to `t + h`, inputs held. On `Err`, the runtime keeps the values of `t`.
     fn do_step(values: &mut Values<Self::Var>, t: f64, h: f64) -> Result<(), StepFailure>;

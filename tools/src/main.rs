@@ -22,6 +22,9 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "dist")]
         out: PathBuf,
+        /// The gain file the controller is packaged with (the start values of k1..k3).
+        #[arg(long)]
+        gains: Option<PathBuf>,
     },
     /// Print each model's modelDescription.xml, or check or rewrite the golden copies in modelDescription/.
     Describe {
@@ -55,15 +58,20 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Design(args) => cli_gains::design(args)?,
         Command::VerifyGains(args) => cli_gains::verify(args)?,
-        Command::Package { out } => {
+        Command::Package { out, gains } => {
+            let packaging = match gains {
+                Some(path) => models::Packaging::with_gains(&path)?,
+                None => models::Packaging::default_gains()?,
+            };
             for fmu in models::ALL {
-                let path = package::package(fmu, &out)?;
+                let path = package::package(fmu, &packaging, &out)?;
                 println!("wrote {}", path.display());
             }
         }
         Command::Describe { check, write } => {
+            let packaging = models::Packaging::default_gains()?;
             for fmu in models::ALL {
-                let xml = (fmu.model_description)();
+                let xml = (fmu.describe)(&packaging).model_description;
                 let golden = models::golden_path(fmu);
                 if write {
                     std::fs::write(&golden, &xml).with_context(|| format!("writing {}", golden.display()))?;

@@ -1,6 +1,6 @@
 //! `syncfmu package`: build each model's binary in release mode and zip it into an .fmu.
 
-use crate::models::{workspace_root, Fmu};
+use crate::models::{workspace_root, Fmu, Packaging};
 use anyhow::{bail, Context, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -17,10 +17,11 @@ fn platform() -> Result<(&'static str, &'static str)> {
 }
 
 /// Builds the model's cdylib with its FMI exports and returns the library's path.
-fn build_binary(fmu: &Fmu) -> Result<PathBuf> {
+fn build_binary(fmu: &Fmu, packaging: &Packaging) -> Result<PathBuf> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let output = Command::new(cargo)
         .current_dir(workspace_root())
+        .env("SYNCFMU_GAINS", &packaging.gains_path)
         .args(["rustc", "--release", "--lib", "--crate-type", "cdylib", "--features", "fmi-export"])
         .args(["-p", fmu.package, "--message-format", "json-render-diagnostics"])
         .stderr(std::process::Stdio::inherit())
@@ -50,17 +51,19 @@ fn build_binary(fmu: &Fmu) -> Result<PathBuf> {
 }
 
 /// Writes `<out>/<identifier>.fmu` and returns its path.
-pub fn package(fmu: &Fmu, out: &Path) -> Result<PathBuf> {
-    let library = build_binary(fmu)?;
+pub fn package(fmu: &Fmu, packaging: &Packaging, out: &Path) -> Result<PathBuf> {
+    let library = build_binary(fmu, packaging)?;
+    let description = (fmu.describe)(packaging);
     let (platform, suffix) = platform()?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let path = out.join(format!("{}.fmu", fmu.identifier));
     let binary = std::fs::read(&library).with_context(|| format!("reading {}", library.display()))?;
-    let entries: [(String, Vec<u8>); 3] = [
-        ("modelDescription.xml".into(), (fmu.model_description)().into_bytes()),
+    let mut entries: Vec<(String, Vec<u8>)> = vec![
+        ("modelDescription.xml".into(), description.model_description.into_bytes()),
         (format!("binaries/{platform}/{}.{suffix}", fmu.identifier), binary),
-        ("documentation/index.html".into(), (fmu.documentation)().into_bytes()),
+        ("documentation/index.html".into(), description.documentation.into_bytes()),
     ];
+    entries.extend(description.extra);
     let file = std::fs::File::create(&path).with_context(|| format!("creating {}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default()

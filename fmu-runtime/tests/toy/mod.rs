@@ -28,10 +28,10 @@ impl Model for Toy {
     };
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
 
-    fn initialize(v: &mut Values<Var>) {
+    fn initialize(v: &mut Values<Var>, _t: f64) {
         v.set_real(Var::X, v.real(Var::Start));
     }
-    fn evaluate(v: &mut Values<Var>) {
+    fn evaluate(v: &mut Values<Var>, _t: f64) {
         let y = if v.boolean(Var::Flag) { v.real(Var::Gain) * v.real(Var::Rate) } else { 0.0 };
         v.set_real(Var::Y, y);
     }

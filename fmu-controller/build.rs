@@ -1,0 +1,23 @@
+//! Bakes the gain K into the controller: the start values of k1..k3 come from a gain file, the one named
+//! by SYNCFMU_GAINS (set by `cargo syncfmu package --gains FILE`) or the shipped default.
+
+use std::io::Write;
+
+fn main() {
+    println!("cargo:rerun-if-env-changed=SYNCFMU_GAINS");
+    let manifest = std::env::var("CARGO_MANIFEST_DIR").unwrap();
+    let path = std::env::var("SYNCFMU_GAINS").unwrap_or_else(|_| format!("{manifest}/../tools/gains/default.json"));
+    println!("cargo:rerun-if-changed={path}");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("gain file {path}: {e}"));
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("gain file {path}: {e}"));
+    let k: Vec<f64> = json["k"]
+        .as_array()
+        .filter(|k| k.len() == 3)
+        .and_then(|k| k.iter().map(|x| x.as_f64().filter(|x| x.is_finite())).collect())
+        .unwrap_or_else(|| panic!("gain file {path}: field \"k\" must hold three finite numbers"));
+    let out = std::path::Path::new(&std::env::var("OUT_DIR").unwrap()).join("gains.rs");
+    let mut f = std::fs::File::create(out).unwrap();
+    // {:?} writes the shortest text that reads back to the same f64.
+    writeln!(f, "/// The gain this binary was built with (from {path:?}).").unwrap();
+    writeln!(f, "pub const K: [f64; 3] = [{:?}, {:?}, {:?}];", k[0], k[1], k[2]).unwrap();
+}

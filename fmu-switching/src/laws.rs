@@ -1,0 +1,117 @@
+//! Signals of time: the paper's switching laws for alpha (§4) and for the controller's enable (§4.6).
+//! Every law is right-continuous: at a switching instant it already has its new value.
+
+/// Communication points are sums or multiples of a step and may miss a switching instant by rounding:
+/// an instant counts as reached within this relative tolerance.
+const INSTANT_TOLERANCE: f64 = 1e-9;
+
+fn reached(t: f64, instant: f64) -> bool {
+    t >= instant - INSTANT_TOLERANCE * instant.abs().max(1.0)
+}
+
+/// floor(x) that treats x within the tolerance below an integer as that integer.
+fn floor_tolerant(x: f64) -> f64 {
+    (x + INSTANT_TOLERANCE * x.abs().max(1.0)).floor()
+}
+
+/// Up to three steps: `initial` before the first time, then each level from its time on.
+pub fn steps(t: f64, initial: f64, steps: &[(f64, f64)]) -> f64 {
+    steps.iter().filter(|(time, _)| reached(t, *time)).last().map_or(initial, |&(_, level)| level)
+}
+
+/// bias + amplitude sin(omega t), omega in rad/s.
+pub fn sine(t: f64, omega: f64, amplitude: f64, bias: f64) -> f64 {
+    bias + amplitude * (omega * t).sin()
+}
+
+/// bias + amplitude sin(phase(t)), the frequency rising linearly from f0 to f1 (Hz) over `duration`,
+/// then staying at f1: phase = 2 pi (f0 t + (f1 - f0) t^2 / (2 duration)) up to `duration`.
+pub fn chirp(t: f64, f0: f64, f1: f64, duration: f64, amplitude: f64, bias: f64) -> f64 {
+    let tau = t.min(duration);
+    let mut cycles = f0 * tau + (f1 - f0) * tau * tau / (2.0 * duration);
+    if t > duration {
+        cycles += f1 * (t - duration);
+    }
+    bias + amplitude * (2.0 * std::f64::consts::PI * cycles).sin()
+}
+
+/// `high` on [delay + n period, delay + (n + duty) period) for n >= 0, `low` elsewhere (and before delay).
+pub fn square(t: f64, period: f64, delay: f64, duty: f64, low: f64, high: f64) -> f64 {
+    if !reached(t, delay) {
+        return low;
+    }
+    let cycles = (t - delay) / period;
+    let phase = cycles - floor_tolerant(cycles);
+    if phase < duty - INSTANT_TOLERANCE { high } else { low }
+}
+
+/// The k-th draw (k = 0, 1, ...) of SplitMix64 (Steele, Lea & Flood, 2014) seeded with `seed`, as a
+/// number in [0, 1) from its top 53 bits: state_k = seed + (k + 1) * 0x9E3779B97F4A7C15 (mod 2^64), then
+/// z = (z ^ z >> 30) * 0xBF58476D1CE4E5B9, z = (z ^ z >> 27) * 0x94D049BB133111EB, z ^= z >> 31.
+/// Indexed by k, not by a running state: the value at any sample is known without the ones before it.
+pub fn splitmix64_uniform(seed: u64, k: u64) -> f64 {
+    let mut z = seed.wrapping_add(k.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// The sample index of t for sample-and-hold with period `period`: the law is evaluated at index * period.
+pub fn sample_index(t: f64, period: f64) -> u64 {
+    floor_tolerant(t / period).max(0.0) as u64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steps_are_right_continuous() {
+        let s = [(10.0, 0.8), (20.0, 1.0)];
+        assert_eq!(steps(9.999, 0.0, &s), 0.0);
+        assert_eq!(steps(10.0, 0.0, &s), 0.8);
+        assert_eq!(steps(10.0 - 1e-12, 0.0, &s), 0.8, "rounding below the instant counts as reached");
+        assert_eq!(steps(25.0, 0.0, &s), 1.0);
+    }
+
+    #[test]
+    fn square_wave_of_the_papers_on_off_scenario() {
+        // Enable: period 10, delay 5, duty 50 %: on [5, 10), [15, 20), [25, 30).
+        let on = |t| square(t, 10.0, 5.0, 0.5, 0.0, 1.0) == 1.0;
+        assert!(!on(0.0) && !on(4.999) && on(5.0) && on(9.99) && !on(10.0) && on(15.0) && !on(20.0) && on(29.9));
+        assert!(on(15.0 - 1e-12));
+    }
+
+    #[test]
+    fn chirp_frequency_sweeps_linearly() {
+        // The instantaneous frequency is the phase's slope: f0 at 0, (f0 + f1)/2 halfway, f1 at the end.
+        let freq = |t: f64| {
+            let d = 1e-6;
+            let c = |t: f64| 0.1 * t + 0.9 * t * t / 60.0;
+            (c(t + d) - c(t - d)) / (2.0 * d)
+        };
+        assert!((freq(15.0) - 0.55).abs() < 1e-6);
+        assert!((chirp(0.0, 0.1, 1.0, 30.0, 0.5, 0.5) - 0.5).abs() < 1e-15);
+        assert!((chirp(2.5, 0.1, 1.0, 30.0, 0.5, 0.5) - (0.5 + 0.5 * (2.0 * std::f64::consts::PI * (0.25 + 0.9 * 6.25 / 60.0)).sin())).abs() < 1e-12);
+    }
+
+    #[test]
+    fn splitmix64_known_values() {
+        // The reference sequence for seed 0: 0xE220A8397B1DCDAF, 0x6E789E6AA1B965F4, ...
+        assert_eq!(splitmix64_uniform(0, 0), (0xE220A8397B1DCDAFu64 >> 11) as f64 / (1u64 << 53) as f64);
+        assert_eq!(splitmix64_uniform(0, 1), (0x6E789E6AA1B965F4u64 >> 11) as f64 / (1u64 << 53) as f64);
+        let draws: Vec<f64> = (0..10_000).map(|k| splitmix64_uniform(7, k)).collect();
+        let mean = draws.iter().sum::<f64>() / draws.len() as f64;
+        assert!(draws.iter().all(|&x| (0.0..1.0).contains(&x)));
+        assert!((mean - 0.5).abs() < 0.01, "{mean}");
+    }
+
+    #[test]
+    fn sample_index_tolerates_rounding() {
+        assert_eq!(sample_index(0.25 * 3.0, 0.25), 3);
+        assert_eq!(sample_index(0.1 * 3.0, 0.1), 3, "0.30000000000000004 / 0.1 and 3 * 0.1");
+        assert_eq!(sample_index(0.7 - 1e-13, 0.1), 7);
+        assert_eq!(sample_index(0.0, 0.1), 0);
+    }
+}
