@@ -30,3 +30,18 @@ class Unzipped:
 @pytest.fixture(scope="session")
 def plant(tmp_path_factory) -> Unzipped:
     return Unzipped("UnifiedChaoticSystem", tmp_path_factory.mktemp("fmus"))
+
+
+@pytest.fixture(scope="session")
+def controller(tmp_path_factory) -> Unzipped:
+    return Unzipped("SyncController", tmp_path_factory.mktemp("fmus"))
+
+
+@pytest.fixture(scope="session")
+def switching(tmp_path_factory) -> Unzipped:
+    return Unzipped("SwitchingLaw", tmp_path_factory.mktemp("fmus"))
+
+
+@pytest.fixture(scope="session")
+def fmus(plant, controller, switching) -> dict:
+    return {"UnifiedChaoticSystem": plant, "SyncController": controller, "SwitchingLaw": switching}
