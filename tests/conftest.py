@@ -45,3 +45,17 @@ def switching(tmp_path_factory) -> Unzipped:
 @pytest.fixture(scope="session")
 def fmus(plant, controller, switching) -> dict:
     return {"UnifiedChaoticSystem": plant, "SyncController": controller, "SwitchingLaw": switching}
+
+
+@pytest.fixture(scope="session")
+def simulate(fmus):
+    """Co-simulates (scenario, gains, h) through fmpy once per session (tests/cosim.py)."""
+    from cosim import load_scenario, run
+    cache = {}
+
+    def get(name, gains, h):
+        if (name, gains, h) not in cache:
+            cache[(name, gains, h)] = run(fmus, load_scenario(name), gains, h)
+        return cache[(name, gains, h)]
+
+    return get

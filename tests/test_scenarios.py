@@ -20,24 +20,14 @@ FLOOR = 1e-8
 
 
 @functools.cache
-def simulated(fmus_key, name, gains, h):
-    return run(_FMUS[fmus_key], load_scenario(name), gains, h)
-
-
-@functools.cache
 def referenced(name, gains, h):
     return closed_loop(load_scenario(name), load_gains(gains)["k"], h)
 
 
-_FMUS = {}
-
-
 @pytest.fixture
-def both(fmus):
-    _FMUS["session"] = fmus
-
+def both(simulate):
     def get(name, gains, h):
-        return simulated("session", name, gains, h), referenced(name, gains, h)
+        return simulate(name, gains, h), referenced(name, gains, h)
 
     return get
 

@@ -1,5 +1,6 @@
 //! `cargo syncfmu <command>`: the project's command line.
 
+mod cli_cosim;
 mod cli_gains;
 
 use syncfmu::{models, package};
@@ -41,6 +42,8 @@ enum Command {
     /// Find the best Lyapunov certificate of a given gain on the box and the segment, and its h_max.
     /// Exit code 4 if the chosen polytope does not certify it.
     VerifyGains(cli_gains::VerifyArgs),
+    /// Co-simulate a scenario with the packaged FMUs (a Rust master on the fmi crate); write a CSV.
+    Simulate(cli_cosim::SimulateArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -58,6 +61,7 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Design(args) => cli_gains::design(args)?,
         Command::VerifyGains(args) => cli_gains::verify(args)?,
+        Command::Simulate(args) => cli_cosim::simulate(args)?,
         Command::Package { out, gains } => {
             let packaging = match gains {
                 Some(path) => models::Packaging::with_gains(&path)?,

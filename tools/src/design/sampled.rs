@@ -126,6 +126,20 @@ pub fn h_max(k: &[f64; 3]) -> Option<f64> {
     Some(lo)
 }
 
+/// The decay rate that a Lyapunov matrix P still proves for the linear loop with u held over h:
+/// -ln(max over 1001 alpha of ||Phi + Gamma B K||_P) / h, the induced P-norm of the one-step map
+/// (||M||_P = ||L^T M L^-T||_2 with P = L L^T). Negative if the P-norm grows somewhere.
+pub fn sampled_decay_rate(k: &[f64; 3], p: &M3, h: f64) -> f64 {
+    let Some(chol) = nalgebra::Cholesky::new(*p) else { return f64::NEG_INFINITY };
+    let lt = chol.l().transpose();
+    let lt_inv = lt.try_inverse().expect("a Cholesky factor is invertible");
+    let worst = alpha_grid(GRID_POINTS)
+        .into_iter()
+        .map(|alpha| (lt * step_matrix(k, alpha, h) * lt_inv).singular_values().max())
+        .fold(0.0, f64::max);
+    -worst.ln() / h
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,92 @@
+//! `syncfmu simulate` and `syncfmu reproduce`.
+
+use anyhow::{Context, Result};
+use clap::Args;
+use std::path::{Path, PathBuf};
+use syncfmu::cosim::master::{self, Fmus};
+use syncfmu::cosim::scenario::Scenario;
+use syncfmu::design::gain_file::GainFile;
+
+/// FMU log messages on stderr, with the instance name (the `fmi` crate logs through the `log` crate).
+struct StderrLogger {
+    level: log::LevelFilter,
+}
+
+impl log::Log for StderrLogger {
+    fn enabled(&self, metadata: &log::Metadata) -> bool {
+        metadata.level() <= self.level
+    }
+    fn log(&self, record: &log::Record) {
+        if self.enabled(record.metadata()) {
+            eprintln!("[{}] {}: {}", record.level(), record.target(), record.args());
+        }
+    }
+    fn flush(&self) {}
+}
+
+pub fn install_logger(verbose: bool) {
+    let level = if verbose { log::LevelFilter::Trace } else { log::LevelFilter::Warn };
+    if log::set_boxed_logger(Box::new(StderrLogger { level })).is_ok() {
+        log::set_max_level(level);
+    }
+}
+
+/// A gain file by name (tools/gains/NAME.json) or path.
+pub fn gains(name_or_path: &str) -> Result<(String, GainFile)> {
+    let path = Path::new(name_or_path);
+    let path = if path.exists() {
+        path.to_path_buf()
+    } else {
+        syncfmu::models::workspace_root().join("tools/gains").join(format!("{name_or_path}.json"))
+    };
+    let label = path.file_stem().map_or("gains".into(), |s| s.to_string_lossy().into_owned());
+    Ok((label, GainFile::read(&path)?))
+}
+
+#[derive(Args)]
+pub struct SimulateArgs {
+    /// A scenario name (a file of tests/scenarios/, e.g. s1) or a scenario file.
+    scenario: String,
+    /// The gain: a name of tools/gains/ (paper, default) or a gain file; default: the scenario's.
+    #[arg(long)]
+    gains: Option<String>,
+    /// Communication step (s); default: the scenario's.
+    #[arg(long, allow_hyphen_values = true)]
+    comm_step: Option<f64>,
+    /// Output folder for the CSV.
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Where the packaged FMUs are.
+    #[arg(long, default_value = "dist")]
+    fmus: PathBuf,
+    /// Show every FMU log message, not only warnings and errors.
+    #[arg(long)]
+    verbose: bool,
+}
+
+pub fn simulate(args: SimulateArgs) -> Result<()> {
+    install_logger(args.verbose);
+    let scenario = Scenario::find(&args.scenario)?;
+    let (label, gain) = gains(args.gains.as_deref().unwrap_or(&scenario.gains))?;
+    let h = args.comm_step.unwrap_or(scenario.comm_step);
+    if !(h.is_finite() && h > 0.0) {
+        anyhow::bail!("--comm-step = {h} must be a positive number");
+    }
+    let fmus = Fmus::load(&args.fmus)?;
+    let started = std::time::Instant::now();
+    let trajectory = master::run(&fmus, &scenario, &gain.k, h)?;
+    let elapsed = started.elapsed();
+    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    let csv = args.out.join(format!("{}-{label}-{}ms.csv", scenario.id, h * 1e3));
+    trajectory.write_csv(&csv)?;
+    let s = trajectory.summary(&gain.k, &gain.p_matrix(), gain.certificate.decay_rate, scenario.switches_controller());
+    let t = |x: Option<f64>| x.map_or("never".into(), |t| format!("{t:.3} s"));
+    println!("{} ({}), gain {label} K = {:?}, h = {} ms: {} steps in {:.1} ms", scenario.name, scenario.description, gain.k, h * 1e3, trajectory.rows.len() - 1, elapsed.as_secs_f64() * 1e3);
+    println!("  e_norm < 1e-3 from {}, < 1e-6 from {}; final e_norm {:.3e}", t(s.first_below_1e3), t(s.first_below_1e6), s.final_e_norm);
+    println!("  certified envelope: {}", s.envelope.describe());
+    if let Some(why) = &trajectory.stopped {
+        println!("  stopped early: {why}");
+    }
+    println!("wrote {}", csv.display());
+    Ok(())
+}

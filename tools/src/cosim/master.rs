@@ -1,0 +1,153 @@
+//! A co-simulation master in Rust on the `fmi` crate (a second importer beside fmpy): the switching law, a
+//! master and a slave plant and the controller, one Gauss-Seidel communication step after another, the same
+//! step as tests/cosim.py:
+//!
+//! read law, master and slave outputs at t -> set the controller's inputs -> read u -> set the slave's u and
+//! both plants' alpha -> doStep every FMU from t to t + h.
+
+use super::scenario::Scenario;
+use super::trajectory::{Row, Trajectory};
+use anyhow::{anyhow, bail, Context, Result};
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::traits::FmiImport;
+use std::path::Path;
+
+/// The three FMUs, unpacked once and instantiated per run.
+pub struct Fmus {
+    pub plant: Fmi2Import,
+    pub controller: Fmi2Import,
+    pub law: Fmi2Import,
+}
+
+impl Fmus {
+    pub fn load(dir: &Path) -> Result<Self> {
+        let open = |name: &str| -> Result<Fmi2Import> {
+            let path = dir.join(format!("{name}.fmu"));
+            if !path.exists() {
+                bail!("{} is missing: run `cargo syncfmu package --out {}` first", path.display(), dir.display());
+            }
+            fmi::import::from_path::<Fmi2Import>(&path).map_err(|e| anyhow!("loading {}: {e}", path.display()))
+        };
+        Ok(Fmus { plant: open("UnifiedChaoticSystem")?, controller: open("SyncController")?, law: open("SwitchingLaw")? })
+    }
+}
+
+/// An instance with its value references looked up by name.
+struct Unit<'a> {
+    import: &'a Fmi2Import,
+    instance: InstanceCS,
+}
+
+fn check<T, E: std::fmt::Debug>(what: &str, name: &str, r: std::result::Result<T, E>) -> Result<T> {
+    r.map_err(|e| anyhow!("{name}: {what} failed: {e:?}"))
+}
+
+impl<'a> Unit<'a> {
+    fn new(import: &'a Fmi2Import, name: &str) -> Result<Self> {
+        let instance = import.instantiate_cs(name, false, false).map_err(|e| anyhow!("instantiating {name}: {e}"))?;
+        Ok(Unit { import, instance })
+    }
+    fn vr(&self, name: &str) -> Result<u32> {
+        let md = self.import.model_description();
+        md.model_variable_by_name(name).map(|v| v.value_reference).map_err(|e| anyhow!("{}: no variable {name}: {e:?}", md.model_name))
+    }
+    fn vrs(&self, names: &[&str]) -> Result<Vec<u32>> {
+        names.iter().map(|n| self.vr(n)).collect()
+    }
+    fn name(&self) -> String {
+        fmi::traits::FmiInstance::name(&self.instance).to_string()
+    }
+    fn set_start(&mut self, name: &str, value: &toml::Value) -> Result<()> {
+        let vr = [self.vr(name)?];
+        let who = self.name();
+        match value {
+            toml::Value::Integer(i) => check("fmi2SetInteger", &who, self.instance.set_integer(&vr, &[*i as i32])).map(|_| ()),
+            toml::Value::Float(x) => check("fmi2SetReal", &who, self.instance.set_real(&vr, &[*x])).map(|_| ()),
+            toml::Value::Boolean(b) => check("fmi2SetBoolean", &who, self.instance.set_boolean(&vr, &[*b as i32])).map(|_| ()),
+            other => bail!("{who}: parameter {name} = {other}: only integers, floats and booleans"),
+        }
+    }
+    fn set_reals(&mut self, names: &[&str], values: &[f64]) -> Result<()> {
+        let vrs = self.vrs(names)?;
+        let who = self.name();
+        check("fmi2SetReal", &who, self.instance.set_real(&vrs, values)).map(|_| ())
+    }
+}
+
+/// Runs a scenario with gain k and communication step h. A step that fails (a diverging loop makes the
+/// slave's state overflow: fmi2Discard) ends the run; the rows up to it are returned.
+pub fn run(fmus: &Fmus, scenario: &Scenario, k: &[f64; 3], h: f64) -> Result<Trajectory> {
+    let n = (scenario.duration / h).round() as usize;
+    let mut law = Unit::new(&fmus.law, "law")?;
+    let mut master = Unit::new(&fmus.plant, "master")?;
+    let mut slave = Unit::new(&fmus.plant, "slave")?;
+    let mut controller = Unit::new(&fmus.controller, "controller")?;
+    let stop = n as f64 * h;
+    for unit in [&mut law, &mut master, &mut slave, &mut controller] {
+        let who = unit.name();
+        check("fmi2SetupExperiment", &who, unit.instance.setup_experiment(None, 0.0, Some(stop)))?;
+        check("fmi2EnterInitializationMode", &who, unit.instance.enter_initialization_mode())?;
+    }
+    for (name, value) in &scenario.law {
+        law.set_start(name, value).with_context(|| format!("scenario {}: [law] {name}", scenario.id))?;
+    }
+    master.set_reals(&["x0", "y0", "z0"], &scenario.master_ic)?;
+    slave.set_reals(&["x0", "y0", "z0"], &scenario.slave_ic)?;
+    controller.set_reals(&["k1", "k2", "k3"], k)?;
+    for unit in [&mut law, &mut master, &mut slave, &mut controller] {
+        let who = unit.name();
+        check("fmi2ExitInitializationMode", &who, unit.instance.exit_initialization_mode())?;
+    }
+
+    let (alpha_vr, enable_vr) = (law.vrs(&["alpha"])?, law.vrs(&["enable"])?);
+    let state_vrs = master.vrs(&["x", "y", "z"])?;
+    let u_vrs = slave.vrs(&["u1", "u2", "u3"])?;
+    let plant_alpha = master.vrs(&["alpha"])?;
+    let c_states = controller.vrs(&["xm", "ym", "zm", "xs", "ys", "zs"])?;
+    let c_enable = controller.vrs(&["enable"])?;
+    let c_out = controller.vrs(&["u1", "u2", "u3", "e1", "e2", "e3", "e_norm"])?;
+
+    let mut rows = Vec::with_capacity(n + 1);
+    let mut stopped = None;
+    let (mut alpha, mut enable, mut m, mut s, mut y) = ([0.0], [0], [0.0; 3], [0.0; 3], [0.0; 7]);
+    for i in 0..=n {
+        let t = i as f64 * h;
+        check("fmi2GetReal", "law", law.instance.get_real(&alpha_vr, &mut alpha))?;
+        check("fmi2GetBoolean", "law", law.instance.get_boolean(&enable_vr, &mut enable))?;
+        check("fmi2GetReal", "master", master.instance.get_real(&state_vrs, &mut m))?;
+        check("fmi2GetReal", "slave", slave.instance.get_real(&state_vrs, &mut s))?;
+        let states = [m[0], m[1], m[2], s[0], s[1], s[2]];
+        check("fmi2SetReal", "controller", controller.instance.set_real(&c_states, &states))?;
+        check("fmi2SetBoolean", "controller", controller.instance.set_boolean(&c_enable, &enable))?;
+        check("fmi2GetReal", "controller", controller.instance.get_real(&c_out, &mut y))?;
+        rows.push(Row {
+            time: t,
+            alpha: alpha[0],
+            enable: enable[0] != 0,
+            master: m,
+            slave: s,
+            u: [y[0], y[1], y[2]],
+            e: [y[3], y[4], y[5]],
+            e_norm: y[6],
+        });
+        if i == n {
+            break;
+        }
+        check("fmi2SetReal", "slave", slave.instance.set_real(&u_vrs, &y[..3]))?;
+        check("fmi2SetReal", "master", master.instance.set_real(&plant_alpha, &alpha))?;
+        check("fmi2SetReal", "slave", slave.instance.set_real(&plant_alpha, &alpha))?;
+        let mut failed = None;
+        for unit in [&mut law, &mut master, &mut slave, &mut controller] {
+            if let Err(e) = unit.instance.do_step(t, h, true) {
+                failed = Some(format!("{}: fmi2DoStep at t = {t} failed: {e:?}", unit.name()));
+                break;
+            }
+        }
+        if failed.is_some() {
+            stopped = failed;
+            break;
+        }
+    }
+    Ok(Trajectory { rows, stopped, comm_step: h })
+}

@@ -1,0 +1,74 @@
+//! The paper's scenarios as data: the TOML files of tests/scenarios/ (shared with the fmpy master).
+
+use anyhow::{bail, Context, Result};
+use std::path::{Path, PathBuf};
+
+#[derive(Clone, Debug, serde::Deserialize)]
+pub struct Scenario {
+    pub name: String,
+    pub description: String,
+    pub duration: f64,
+    pub comm_step: f64,
+    pub gains: String,
+    pub master_ic: [f64; 3],
+    pub slave_ic: [f64; 3],
+    /// SwitchingLaw start values, by variable name.
+    pub law: toml::Table,
+    /// The file's stem (s1, s0_lorenz_lu_chen, ...).
+    #[serde(skip)]
+    pub id: String,
+}
+
+pub fn scenario_dir() -> PathBuf {
+    crate::models::workspace_root().join("tests/scenarios")
+}
+
+impl Scenario {
+    pub fn read(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).with_context(|| format!("reading scenario {}", path.display()))?;
+        let mut s: Scenario = toml::from_str(&text).with_context(|| format!("scenario {}", path.display()))?;
+        s.id = path.file_stem().and_then(|s| s.to_str()).unwrap_or("scenario").to_string();
+        for (field, value) in [("duration", s.duration), ("comm_step", s.comm_step)] {
+            if !(value.is_finite() && value > 0.0) {
+                bail!("scenario {}: field \"{field}\" = {value} must be a positive number", path.display());
+            }
+        }
+        if let Some(i) = s.master_ic.iter().chain(&s.slave_ic).position(|x| !x.is_finite()) {
+            bail!("scenario {}: initial state component {i} is not finite", path.display());
+        }
+        Ok(s)
+    }
+
+    /// A scenario by name (looked up in tests/scenarios/) or by path.
+    pub fn find(name_or_path: &str) -> Result<Self> {
+        let path = Path::new(name_or_path);
+        if path.extension().is_some_and(|e| e == "toml") || path.exists() {
+            return Self::read(path);
+        }
+        let candidate = scenario_dir().join(format!("{name_or_path}.toml"));
+        if !candidate.exists() {
+            bail!("no scenario {name_or_path:?}: not a file, and no {} (known: {})", candidate.display(), Self::known().join(", "));
+        }
+        Self::read(&candidate)
+    }
+
+    pub fn known() -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(scenario_dir())
+            .into_iter()
+            .flatten()
+            .flatten()
+            .filter_map(|e| e.path().file_stem().map(|s| s.to_string_lossy().into_owned()))
+            .collect();
+        names.sort();
+        names
+    }
+
+    pub fn all() -> Result<Vec<Self>> {
+        Self::known().iter().map(|n| Self::find(n)).collect()
+    }
+
+    /// The controller's enable switches in this scenario (S6): some checks only hold with it always on.
+    pub fn switches_controller(&self) -> bool {
+        self.law.get("enable_law").and_then(|v| v.as_integer()).unwrap_or(0) != 0
+    }
+}
