@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# The main job: package the FMUs into dist/ and run a short demonstration with fmpy.
+# The main job: the paper reproduced end to end. Designs both gains, packages the FMUs, co-simulates every
+# scenario under both gains with the Rust master, sweeps the communication step, and writes out/report.html.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 cd "$root"
 tools/scripts/setup.sh
 export PATH="$HOME/.cargo/bin:$PATH"
 
-cargo syncfmu package --out dist
-.venv/bin/python tools/scripts/demo.py dist
+cargo syncfmu reproduce --out out "$@"

@@ -160,6 +160,12 @@ fn finish(file: &GainFile, out: &Option<PathBuf>) -> Result<()> {
 }
 
 pub fn design(args: DesignArgs) -> Result<()> {
+    let file = design_file(&args)?;
+    finish(&file, &args.out)
+}
+
+/// The design requested by `args`, checked, as a gain file (nothing written).
+pub fn design_file(args: &DesignArgs) -> Result<GainFile> {
     if !(args.decay.is_finite() && args.decay >= 0.0) {
         bail!("--decay = {} must be a non-negative number", args.decay);
     }
@@ -202,12 +208,38 @@ pub fn design(args: DesignArgs) -> Result<()> {
     } else {
         own_certificates(&designed.k, &designed.p)
     };
-    let file =
-        GainFile::new(designed.k, &designed.p, args.polytope, polytopes, args.comm_step, designed.solver.clone(), command_line());
-    finish(&file, &args.out)
+    Ok(GainFile::new(designed.k, &designed.p, args.polytope, polytopes, args.comm_step, designed.solver.clone(), command_line()))
+}
+
+impl DesignArgs {
+    /// The shipped default's design: segment, min-gain at decay 2, for h = 20 ms, analysed on both polytopes.
+    pub fn shipped_default() -> Self {
+        DesignArgs {
+            polytope: Polytope::Segment,
+            objective: ObjectiveName::MinGain,
+            decay: 2.0,
+            max_gain: 100.0,
+            kappa: 1e3,
+            comm_step: Some(0.02),
+            out: None,
+            analyse: true,
+        }
+    }
 }
 
 pub fn verify(args: VerifyArgs) -> Result<()> {
+    let file = verify_file(&args)?;
+    finish(&file, &args.out)
+}
+
+impl VerifyArgs {
+    pub fn of_gain(k: [f64; 3]) -> Self {
+        VerifyArgs { k: Some(k), file: None, polytope: None, kappa: 1e5, out: None }
+    }
+}
+
+/// The best certificate of the gain named by `args`, as a gain file (nothing written).
+pub fn verify_file(args: &VerifyArgs) -> Result<GainFile> {
     positive("kappa", args.kappa)?;
     let (k, polytope, comm_step) = match (&args.k, &args.file) {
         (Some(k), _) => (*k, args.polytope.unwrap_or(Polytope::Box), None),
@@ -235,6 +267,5 @@ pub fn verify(args: VerifyArgs) -> Result<()> {
         .into());
     };
     let polytopes = certs.into_iter().map(|(c, _)| c).collect();
-    let file = GainFile::new(k, &p, polytope, polytopes, comm_step, record, command_line());
-    finish(&file, &args.out)
+    Ok(GainFile::new(k, &p, polytope, polytopes, comm_step, record, command_line()))
 }

@@ -2,6 +2,7 @@
 
 mod cli_cosim;
 mod cli_gains;
+mod cli_reproduce;
 
 use syncfmu::{models, package};
 
@@ -44,6 +45,9 @@ enum Command {
     VerifyGains(cli_gains::VerifyArgs),
     /// Co-simulate a scenario with the packaged FMUs (a Rust master on the fmi crate); write a CSV.
     Simulate(cli_cosim::SimulateArgs),
+    /// The paper end to end: design both gains, package, co-simulate every scenario, sweep the
+    /// communication step, and write DIR/report.html.
+    Reproduce(cli_reproduce::ReproduceArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -62,6 +66,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Design(args) => cli_gains::design(args)?,
         Command::VerifyGains(args) => cli_gains::verify(args)?,
         Command::Simulate(args) => cli_cosim::simulate(args)?,
+        Command::Reproduce(args) => cli_reproduce::reproduce(args)?,
         Command::Package { out, gains } => {
             let packaging = match gains {
                 Some(path) => models::Packaging::with_gains(&path)?,

@@ -78,6 +78,11 @@ impl<'a> Unit<'a> {
 /// Runs a scenario with gain k and communication step h. A step that fails (a diverging loop makes the
 /// slave's state overflow: fmi2Discard) ends the run; the rows up to it are returned.
 pub fn run(fmus: &Fmus, scenario: &Scenario, k: &[f64; 3], h: f64) -> Result<Trajectory> {
+    run_until(fmus, scenario, k, h, None)
+}
+
+/// As [`run`], and stops early once e_norm exceeds `diverged_above` (the loop has clearly diverged).
+pub fn run_until(fmus: &Fmus, scenario: &Scenario, k: &[f64; 3], h: f64, diverged_above: Option<f64>) -> Result<Trajectory> {
     let n = (scenario.duration / h).round() as usize;
     let mut law = Unit::new(&fmus.law, "law")?;
     let mut master = Unit::new(&fmus.plant, "master")?;
@@ -132,6 +137,10 @@ pub fn run(fmus: &Fmus, scenario: &Scenario, k: &[f64; 3], h: f64) -> Result<Tra
             e_norm: y[6],
         });
         if i == n {
+            break;
+        }
+        if diverged_above.is_some_and(|limit| !(y[6] <= limit)) {
+            stopped = Some(format!("e_norm = {:.3e} at t = {t}: diverged", y[6]));
             break;
         }
         check("fmi2SetReal", "slave", slave.instance.set_real(&u_vrs, &y[..3]))?;

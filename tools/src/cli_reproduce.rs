@@ -1,0 +1,145 @@
+//! `syncfmu reproduce`: the paper end to end. Design both gains, package the FMUs, co-simulate every
+//! scenario under both gains with the Rust master, sweep the communication step, write the report.
+
+use crate::cli_cosim::install_logger;
+use crate::cli_gains::{self, DesignArgs, VerifyArgs};
+use anyhow::{Context, Result};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::PathBuf;
+use syncfmu::cosim::master::{self, Fmus};
+use syncfmu::cosim::scenario::Scenario;
+use syncfmu::design::gain_file::GainFile;
+use syncfmu::models::{self, Packaging};
+use syncfmu::report::{self, plots::thin, Report, RunRecord, SweepPoint};
+
+/// The paper's published gain (§4, eq. 50).
+pub const PAPER_K: [f64; 3] = [-28.3433, -543.0217, 1.0950];
+
+/// Every scenario under the paper's gain at 1 ms and the default at 1 ms and 20 ms (as the fmpy tests).
+const CONFIGS: [(&str, f64); 3] = [("paper", 1e-3), ("default", 1e-3), ("default", 0.02)];
+/// The communication steps of the sweep (s), on S1: around each gain's limit.
+const SWEEP_PAPER: [f64; 9] = [0.5e-3, 1e-3, 2e-3, 3e-3, 3.25e-3, 3.5e-3, 3.75e-3, 4e-3, 5e-3];
+const SWEEP_DEFAULT: [f64; 9] = [1e-3, 5e-3, 10e-3, 20e-3, 30e-3, 35e-3, 40e-3, 45e-3, 50e-3];
+/// A run whose error passes this has diverged: it stops there.
+const DIVERGED: f64 = 1e4;
+
+#[derive(Args)]
+pub struct ReproduceArgs {
+    /// Output folder: report.html, gains/, fmus/ (and csv/ with --csv).
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Also write every run as CSV (about 300 MB).
+    #[arg(long)]
+    csv: bool,
+    /// Show every FMU log message, not only warnings and errors.
+    #[arg(long)]
+    verbose: bool,
+}
+
+fn designed_gains(out: &std::path::Path) -> Result<Vec<(String, GainFile)>> {
+    let mut paper = cli_gains::verify_file(&VerifyArgs::of_gain(PAPER_K))?;
+    paper.command = format!("cargo syncfmu verify-gains --k {},{},{}", PAPER_K[0], PAPER_K[1], PAPER_K[2]);
+    let mut default = cli_gains::design_file(&DesignArgs::shipped_default())?;
+    default.command = "cargo syncfmu design --polytope segment --objective min-gain --decay 2 --comm-step 0.02 --analyse".into();
+    // The FMUs ship with tools/gains/default.json: say so if the design no longer gives that gain.
+    if let Ok(shipped) = GainFile::read(&models::default_gains_path()) {
+        let differs = shipped.k.iter().zip(&default.k).any(|(a, b)| (a - b).abs() > 1e-6 * a.abs().max(1.0));
+        if differs {
+            eprintln!("warning: the design gives K = {:?}, tools/gains/default.json holds {:?}", default.k, shipped.k);
+        }
+    }
+    let gains = vec![("paper".to_string(), paper), ("default".to_string(), default)];
+    for (name, g) in &gains {
+        g.write(&out.join("gains").join(format!("{name}.json")))?;
+    }
+    Ok(gains)
+}
+
+pub fn reproduce(args: ReproduceArgs) -> Result<()> {
+    install_logger(args.verbose);
+    let started = std::time::Instant::now();
+    let out = &args.out;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+
+    eprintln!("designing the gains ...");
+    let gains = designed_gains(out)?;
+    eprintln!("packaging the FMUs into {} ...", out.join("fmus").display());
+    let packaging = Packaging::with_gains(&out.join("gains/default.json"))?;
+    for fmu in models::ALL {
+        syncfmu::package::package(fmu, &packaging, &out.join("fmus"))?;
+    }
+    let fmus = Fmus::load(&out.join("fmus"))?;
+    let scenarios = Scenario::all()?;
+    let gain = |name: &str| &gains.iter().find(|(n, _)| n == name).expect("both gains designed").1;
+
+    let total = scenarios.len() * CONFIGS.len() + SWEEP_PAPER.len() + SWEEP_DEFAULT.len();
+    let bar = ProgressBar::new(total as u64);
+    bar.set_style(ProgressStyle::with_template("{elapsed:>4} [{bar:40}] {pos}/{len} {msg}").expect("a valid template").progress_chars("=> "));
+    let mut runs = vec![];
+    if args.csv {
+        std::fs::create_dir_all(out.join("csv"))?;
+    }
+    for scenario in &scenarios {
+        for (name, h) in CONFIGS {
+            bar.set_message(format!("{} {name} {} ms", scenario.id, h * 1e3));
+            let g = gain(name);
+            let trajectory = master::run_until(&fmus, scenario, &g.k, h, Some(DIVERGED))?;
+            let csv = format!("csv/{}-{name}-{}ms.csv", scenario.id, h * 1e3);
+            if args.csv {
+                trajectory.write_csv(&out.join(&csv))?;
+            }
+            runs.push(RunRecord {
+                scenario_id: scenario.id.clone(),
+                scenario_name: scenario.name.clone(),
+                description: scenario.description.clone(),
+                gains: name.into(),
+                comm_step: h,
+                summary: trajectory.summary(&g.k, &g.p_matrix(), g.certificate.decay_rate, scenario.switches_controller()),
+                stopped: trajectory.stopped.clone(),
+                rows: thin(&trajectory.rows, 3000),
+                csv: if args.csv { csv } else { String::new() },
+                switches_controller: scenario.switches_controller(),
+            });
+            bar.inc(1);
+        }
+    }
+    let s1 = Scenario::find("s1")?;
+    let mut sweep = vec![];
+    for (name, steps) in [("paper", &SWEEP_PAPER[..]), ("default", &SWEEP_DEFAULT[..])] {
+        for &h in steps {
+            bar.set_message(format!("sweep {name} {} ms", h * 1e3));
+            let trajectory = master::run_until(&fmus, &s1, &gain(name).k, h, Some(DIVERGED))?;
+            let last = trajectory.rows.last().map_or(f64::NAN, |r| r.e_norm);
+            sweep.push(SweepPoint {
+                gains: name.into(),
+                comm_step: h,
+                first_below_1e6: trajectory.first_below(1e-6),
+                final_e_norm: last,
+                diverged: trajectory.stopped.is_some() || !(last < 1.0),
+            });
+            bar.inc(1);
+        }
+    }
+    bar.finish_and_clear();
+    let report = Report {
+        gains,
+        runs,
+        sweep,
+        sweep_scenario: format!("{} ({})", s1.name, s1.description),
+        command: format!("cargo syncfmu reproduce --out {}", out.display()),
+        elapsed_s: started.elapsed().as_secs_f64(),
+    };
+    let path = out.join("report.html");
+    std::fs::write(&path, report::html(&report)).with_context(|| format!("writing {}", path.display()))?;
+    let synchronized = report.runs.iter().filter(|r| r.summary.final_e_norm < 1e-8 && r.stopped.is_none()).count();
+    println!(
+        "{} runs ({} synchronized to 1e-8), {} sweep points, in {:.1} s; wrote {}",
+        report.runs.len(),
+        synchronized,
+        report.sweep.len(),
+        report.elapsed_s,
+        path.display()
+    );
+    Ok(())
+}
