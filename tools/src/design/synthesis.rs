@@ -221,16 +221,20 @@ pub fn design(req: &Request) -> Result<Designed, Failure> {
                     break;
                 }
             }
-            while hi - lo > 1e-3 * hi.max(1e-3) {
-                let mid = 0.5 * (lo + hi);
-                match feasible(mid, &mut record) {
-                    Ok(d) => {
-                        best = d;
-                        lo = mid;
-                    }
-                    Err(Failure::Infeasible(_)) => hi = mid,
-                    Err(e) => return Err(e),
+            let mut solver_error = None;
+            let mut test = |decay: f64| match feasible(decay, &mut record) {
+                Ok(d) => Some(d),
+                Err(Failure::Infeasible(_)) => None,
+                Err(e) => {
+                    solver_error.get_or_insert(e);
+                    None
                 }
+            };
+            if let Some(d) = largest_feasible(lo, hi, 1e-3, &mut test) {
+                best = d;
+            }
+            if let Some(e) = solver_error {
+                return Err(e);
             }
             best.solver = record;
             Ok(best)
@@ -264,16 +268,25 @@ pub fn best_lyapunov(k: &[f64; 3], polytope: Polytope, kappa: f64) -> (Option<M3
         .iter()
         .map(|m| -m.complex_eigenvalues().iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max))
         .fold(f64::INFINITY, f64::min);
-    let mut lo = 0.0;
-    while hi - lo > 1e-4 * hi.max(1e-3) {
+    if let Some(p) = largest_feasible(0.0, hi, 1e-4, &mut |decay| feasible(decay, &mut record)) {
+        best = p;
+    }
+    (Some((best + best.transpose()) * 0.5), record)
+}
+
+/// Bisection for the largest decay rate in (lo, hi) that `test` finds feasible, to `rel_tol` of the rate:
+/// the solution at the best feasible midpoint, None if no midpoint was feasible (lo feasible, hi not).
+fn largest_feasible<T>(mut lo: f64, mut hi: f64, rel_tol: f64, test: &mut impl FnMut(f64) -> Option<T>) -> Option<T> {
+    let mut best = None;
+    while hi - lo > rel_tol * hi.max(1e-3) {
         let mid = 0.5 * (lo + hi);
-        match feasible(mid, &mut record) {
-            Some(p) => {
-                best = p;
+        match test(mid) {
+            Some(found) => {
+                best = Some(found);
                 lo = mid;
             }
             None => hi = mid,
         }
     }
-    (Some((best + best.transpose()) * 0.5), record)
+    best
 }
