@@ -264,7 +264,7 @@ pub fn best_lyapunov(k: &[f64; 3], polytope: Polytope, kappa: f64) -> (Option<M3
     };
     let Some(mut best) = feasible(0.0, &mut record) else { return (None, record) };
     // No P does better than the slowest closed-loop pole of any vertex.
-    let mut hi = closed
+    let hi = closed
         .iter()
         .map(|m| -m.complex_eigenvalues().iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max))
         .fold(f64::INFINITY, f64::min);

@@ -94,14 +94,14 @@ fn summary_table(runs: &[RunRecord]) -> String {
             Some(why) => format!("<span class=bad>{}</span>", esc(why)),
             None => format!("{:.2e}", r.summary.final_e_norm),
         };
+        let data = if r.csv.is_empty() { "with --csv".to_string() } else { format!("<a href=\"{}\">csv</a>", esc(&r.csv)) };
         s.push_str(&format!(
-            "<tr><td><a href=\"#{id}\">{}</a></td><td>{}</td><td>{}</td><td>{}</td><td>{end}</td><td>{envelope}</td><td><a href=\"{csv}\">csv</a></td></tr>\n",
+            "<tr><td><a href=\"#{id}\">{}</a></td><td>{}</td><td>{}</td><td>{}</td><td>{end}</td><td>{envelope}</td><td>{data}</td></tr>\n",
             esc(&r.scenario_name),
             config(&r.gains, r.comm_step),
             time_or_never(r.summary.first_below_1e3),
             time_or_never(r.summary.first_below_1e6),
             id = r.scenario_id,
-            csv = esc(&r.csv),
         ));
     }
     s + "</table>\n"

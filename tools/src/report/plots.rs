@@ -76,11 +76,18 @@ pub fn lines(title: &str, x_label: &str, y_label: &str, series: &[Series], log: 
                 draw!(chart, &|y: &f64| format!("1e{}", y.log10().round() as i32));
             }
         } else if let Ok(chart) = builder.build_cartesian_2d(x0..x1, y0..y1) {
-            draw!(chart, &|y: &f64| format!("{y}"));
+            draw!(chart, &|y: &f64| tick(*y));
         }
         let _ = root.present();
     }
     svg
+}
+
+/// A linear axis tick without the rounding of its computation (0.3, not 0.30000000000000004).
+fn tick(y: f64) -> String {
+    let text = format!("{y:.4}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    if text == "-0" { "0".into() } else { text.into() }
 }
 
 /// Keeps at most about `n` points of a series (every k-th, and the last).
@@ -105,6 +112,15 @@ mod tests {
         assert!(t.len() <= 1502, "{}", t.len());
         assert_eq!(thin(&[1, 2, 3], 10), vec![1, 2, 3]);
         assert!(thin::<u8>(&[], 10).is_empty());
+    }
+
+    #[test]
+    fn ticks_are_short() {
+        assert_eq!(tick(0.30000000000000004), "0.3");
+        assert_eq!(tick(0.9999999999), "1");
+        assert_eq!(tick(80.0), "80");
+        assert_eq!(tick(-0.00001), "0");
+        assert_eq!(tick(-20.0), "-20");
     }
 
     #[test]
