@@ -135,7 +135,8 @@ fn plant_bad_inputs() {
     let p = Harness::<Plant>::new("plant");
     p.initialize();
     let before = p.reals(&STATE);
-    let cases: [(&str, Box<dyn Fn() -> fmu_runtime::fmi2::fmi2Status>, &str); 5] = [
+    type Case<'a> = (&'a str, Box<dyn Fn() -> fmu_runtime::fmi2::fmi2Status + 'a>, &'a str);
+    let cases: [Case; 5] = [
         ("alpha above 1", Box::new(|| p.set_real(&[Var::Alpha as u32], &[1.5])), "alpha = 1.5 is outside its range [0.0, 1.0]"),
         ("alpha negative", Box::new(|| p.set_real(&[Var::Alpha as u32], &[-0.01])), "alpha = -0.01 is outside"),
         ("u NaN", Box::new(|| p.set_real(&[Var::U2 as u32], &[f64::NAN])), "u2 = NaN is not a finite number"),

@@ -48,6 +48,16 @@ pub fn callbacks(log: &Log) -> fmi2CallbackFunctions {
     }
 }
 
+/// An FMU state made by an instance (opaque: only the instance's own functions look inside).
+#[derive(Clone, Copy, Debug)]
+pub struct FmuState(fmi2FMUstate);
+
+impl FmuState {
+    pub fn is_null(&self) -> bool {
+        self.0.is_null()
+    }
+}
+
 /// One instance of model `M` and its log.
 pub struct Harness<M: Model> {
     component: fmi2Component,
@@ -167,33 +177,39 @@ impl<M: Model> Harness<M> {
         let status = unsafe { ffi::get_boolean_status::<M>(self.component, status_kind::TERMINATED, &mut b) };
         (status, b == fmi2True)
     }
-    pub fn get_state(&self) -> (fmi2Status, fmi2FMUstate) {
+    pub fn get_state(&self) -> (fmi2Status, FmuState) {
         let mut state: fmi2FMUstate = std::ptr::null_mut();
         let status = unsafe { ffi::get_fmu_state::<M>(self.component, &mut state) };
-        (status, state)
+        (status, FmuState(state))
     }
-    pub fn set_state(&self, state: fmi2FMUstate) -> fmi2Status {
-        unsafe { ffi::set_fmu_state::<M>(self.component, state) }
+    pub fn set_state(&self, state: FmuState) -> fmi2Status {
+        unsafe { ffi::set_fmu_state::<M>(self.component, state.0) }
     }
-    pub fn free_state(&self, mut state: fmi2FMUstate) -> fmi2Status {
-        unsafe { ffi::free_fmu_state::<M>(self.component, &mut state) }
+    pub fn free_state(&self, state: FmuState) -> fmi2Status {
+        let mut raw = state.0;
+        unsafe { ffi::free_fmu_state::<M>(self.component, &mut raw) }
     }
-    pub fn serialize(&self, state: fmi2FMUstate) -> (fmi2Status, Vec<u8>) {
+    pub fn serialize(&self, state: FmuState) -> (fmi2Status, Vec<u8>) {
         let mut size = 0usize;
-        let status = unsafe { ffi::serialized_fmu_state_size::<M>(self.component, state, &mut size) };
+        let status = unsafe { ffi::serialized_fmu_state_size::<M>(self.component, state.0, &mut size) };
         if status != fmi2Status::fmi2OK {
             return (status, vec![]);
         }
         let mut bytes = vec![0u8; size];
-        let status = unsafe { ffi::serialize_fmu_state::<M>(self.component, state, bytes.as_mut_ptr() as *mut fmi2Byte, size) };
+        let status =
+            unsafe { ffi::serialize_fmu_state::<M>(self.component, state.0, bytes.as_mut_ptr() as *mut fmi2Byte, size) };
         (status, bytes)
     }
-    pub fn deserialize(&self, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
+    pub fn deserialize(&self, bytes: &[u8]) -> (fmi2Status, FmuState) {
         let mut state: fmi2FMUstate = std::ptr::null_mut();
         let status = unsafe {
             ffi::deserialize_fmu_state::<M>(self.component, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut state)
         };
-        (status, state)
+        (status, FmuState(state))
+    }
+    /// The raw pointer, for calls the harness does not wrap.
+    pub fn raw_state(state: FmuState) -> fmi2FMUstate {
+        state.0
     }
     pub fn directional_derivative(&self, unknowns: &[u32], knowns: &[u32], dv_known: &[f64]) -> (fmi2Status, Vec<f64>) {
         let mut out = vec![f64::NAN; unknowns.len()];

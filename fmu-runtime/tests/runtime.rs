@@ -77,7 +77,8 @@ fn calls_out_of_order_are_refused_and_named() {
 fn bad_input_table() {
     let h = ready();
     let before = h.reals(&[vr(Var::Rate), vr(Var::Gain), vr(Var::X)]);
-    let cases: Vec<(&str, Box<dyn Fn() -> fmi2Status>, &str)> = vec![
+    type Case<'a> = (&'a str, Box<dyn Fn() -> fmi2Status + 'a>, &'a str);
+    let cases: Vec<Case> = vec![
         ("above max", Box::new(|| h.set_real(&[vr(Var::Rate)], &[10.5])), "rate = 10.5 is outside its range [-10.0, 10.0]"),
         ("NaN", Box::new(|| h.set_real(&[vr(Var::Rate)], &[f64::NAN])), "rate = NaN is not a finite number"),
         ("infinite", Box::new(|| h.set_real(&[vr(Var::Gain)], &[f64::INFINITY])), "gain = inf is not a finite number"),
@@ -298,7 +299,7 @@ fn serialized_size_must_match() {
     let (_, state) = h.get_state();
     let mut small = vec![0u8; 10];
     let status = unsafe {
-        fmu_runtime::ffi::serialize_fmu_state::<Toy>(h.component(), state, small.as_mut_ptr() as *mut _, small.len())
+        fmu_runtime::ffi::serialize_fmu_state::<Toy>(h.component(), Harness::<Toy>::raw_state(state), small.as_mut_ptr() as *mut _, small.len())
     };
     assert_eq!(status, fmi2Error);
     assert!(last_error(&h).contains("size = 10"));

@@ -16,7 +16,7 @@ fn floor_tolerant(x: f64) -> f64 {
 
 /// Up to three steps: `initial` before the first time, then each level from its time on.
 pub fn steps(t: f64, initial: f64, steps: &[(f64, f64)]) -> f64 {
-    steps.iter().filter(|(time, _)| reached(t, *time)).last().map_or(initial, |&(_, level)| level)
+    steps.iter().rev().find(|(time, _)| reached(t, *time)).map_or(initial, |&(_, level)| level)
 }
 
 /// bias + amplitude sin(omega t), omega in rad/s.

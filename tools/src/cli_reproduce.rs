@@ -116,7 +116,7 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
                 comm_step: h,
                 first_below_1e6: trajectory.first_below(1e-6),
                 final_e_norm: last,
-                diverged: trajectory.stopped.is_some() || !(last < 1.0),
+                diverged: trajectory.stopped.is_some() || last.is_nan() || last >= 1.0,
             });
             bar.inc(1);
         }

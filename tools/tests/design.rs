@@ -113,7 +113,8 @@ fn communication_step_limit_is_real_for_the_papers_gain() {
     // Linear h_max 3.507 ms: synchronizes with u held 3 ms, diverges at 4 ms.
     let at = |h: f64| *error_norms(&PAPER_K, h, 10.0, s1_alpha).last().unwrap();
     assert!(at(3e-3) < 1e-9, "{}", at(3e-3));
-    assert!(!(at(4e-3) < 1.0), "{}", at(4e-3));
+    let diverged = at(4e-3);
+    assert!(diverged.is_nan() || diverged >= 1.0, "{diverged}");
 }
 
 #[test]

@@ -139,7 +139,7 @@ pub fn run_until(fmus: &Fmus, scenario: &Scenario, k: &[f64; 3], h: f64, diverge
         if i == n {
             break;
         }
-        if diverged_above.is_some_and(|limit| !(y[6] <= limit)) {
+        if diverged_above.is_some_and(|limit| y[6].is_nan() || y[6] > limit) {
             stopped = Some(format!("e_norm = {:.3e} at t = {t}: diverged", y[6]));
             break;
         }

@@ -54,7 +54,7 @@ pub fn error_norms(k: &[f64; 3], h: f64, duration: f64, alpha: impl Fn(f64) -> f
 
 /// The first communication time with ||e|| below `level` and staying there to the end; None if never.
 pub fn settling_time(norms: &[f64], h: f64, level: f64) -> Option<f64> {
-    let last_above = norms.iter().rposition(|&e| !(e < level));
+    let last_above = norms.iter().rposition(|&e| e.is_nan() || e >= level);
     match last_above {
         None => Some(0.0),
         Some(i) if i + 1 < norms.len() => Some((i + 1) as f64 * h),

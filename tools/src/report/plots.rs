@@ -23,10 +23,12 @@ fn bounds(series: &[Series], log: bool) -> ((f64, f64), (f64, f64)) {
             y1 = y1.max(y);
         }
     }
-    if !(x0 < x1) {
+    // Also when no finite point was seen (the bounds are then infinite or NaN).
+    let empty = |lo: f64, hi: f64| lo.is_nan() || hi.is_nan() || lo >= hi;
+    if empty(x0, x1) {
         (x0, x1) = (0.0, 1.0);
     }
-    if !(y0 < y1) {
+    if empty(y0, y1) {
         (y0, y1) = if log { (1e-16, 1.0) } else { (y0.min(0.0) - 1.0, y1.max(0.0) + 1.0) };
     }
     if log {
