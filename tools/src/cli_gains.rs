@@ -253,7 +253,6 @@ pub fn verify_file(args: &VerifyArgs) -> Result<GainFile> {
     let certs = certificates(&k, args.kappa, &mut record);
     record.solver = "clarabel 0.11".into();
     let (chosen, p) = certs.iter().find(|(c, _)| c.polytope == polytope).cloned().expect("both polytopes analysed");
-    record.status = if chosen.certified { "certified".into() } else { "not certified".into() };
     let Some(p) = p else {
         for (c, _) in &certs {
             println!("  {:<8} {}", c.polytope.name(), if c.certified { format!("certified, decay rate {:.4} /s", c.decay_rate.unwrap()) } else { "not certified".into() });
