@@ -118,6 +118,7 @@ fn certificates(k: &[f64; 3], kappa: f64, record: &mut SolverRecord) -> Vec<(Pol
         .into_iter()
         .map(|polytope| {
             let (p, r) = best_lyapunov(k, polytope, kappa);
+            record.status = r.status.clone();
             record.solves += r.solves;
             record.iterations += r.iterations;
             record.solve_time_s += r.solve_time_s;
@@ -252,7 +253,7 @@ pub fn verify_file(args: &VerifyArgs) -> Result<GainFile> {
     let mut record = SolverRecord::default();
     let certs = certificates(&k, args.kappa, &mut record);
     record.solver = "clarabel 0.11".into();
-    let (chosen, p) = certs.iter().find(|(c, _)| c.polytope == polytope).cloned().expect("both polytopes analysed");
+    let (_, p) = certs.iter().find(|(c, _)| c.polytope == polytope).cloned().expect("both polytopes analysed");
     let Some(p) = p else {
         for (c, _) in &certs {
             println!("  {:<8} {}", c.polytope.name(), if c.certified { format!("certified, decay rate {:.4} /s", c.decay_rate.unwrap()) } else { "not certified".into() });

@@ -236,7 +236,9 @@ pub fn design(req: &Request) -> Result<Designed, Failure> {
             if let Some(e) = solver_error {
                 return Err(e);
             }
-            best.solver = record;
+            // The totals of every solve, with the status of the one that gave the result.
+            let status = std::mem::take(&mut best.solver.status);
+            best.solver = SolverRecord { status, ..record };
             Ok(best)
         }
     }
@@ -248,7 +250,7 @@ pub fn design(req: &Request) -> Result<Designed, Failure> {
 pub fn best_lyapunov(k: &[f64; 3], polytope: Polytope, kappa: f64) -> (Option<M3>, SolverRecord) {
     let mut record = SolverRecord::default();
     let closed: Vec<M3> = polytope.vertices().iter().map(|v| closed_loop(&v.a, k)).collect();
-    let feasible = |decay: f64, record: &mut SolverRecord| -> Option<M3> {
+    let feasible = |decay: f64, record: &mut SolverRecord| -> Option<(M3, String)> {
         let mut sdp = Sdp::new();
         let p = sdp.symmetric(3);
         let i3 = Affine::identity(3);
@@ -260,7 +262,7 @@ pub fn best_lyapunov(k: &[f64; 3], polytope: Polytope, kappa: f64) -> (Option<M3
         }
         let s = sdp.solve();
         record.add(&s);
-        s.is_solved().then(|| M3::from_iterator(p.eval(&s.x).iter().copied()))
+        s.is_solved().then(|| (M3::from_iterator(p.eval(&s.x).iter().copied()), format!("{:?}", s.status)))
     };
     let Some(mut best) = feasible(0.0, &mut record) else { return (None, record) };
     // No P does better than the slowest closed-loop pole of any vertex.
@@ -268,10 +270,12 @@ pub fn best_lyapunov(k: &[f64; 3], polytope: Polytope, kappa: f64) -> (Option<M3
         .iter()
         .map(|m| -m.complex_eigenvalues().iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max))
         .fold(f64::INFINITY, f64::min);
-    if let Some(p) = largest_feasible(0.0, hi, 1e-4, &mut |decay| feasible(decay, &mut record)) {
-        best = p;
+    if let Some(found) = largest_feasible(0.0, hi, 1e-4, &mut |decay| feasible(decay, &mut record)) {
+        best = found;
     }
-    (Some((best + best.transpose()) * 0.5), record)
+    // The totals of every solve, with the status of the one that gave the result.
+    let (p, status) = best;
+    (Some((p + p.transpose()) * 0.5), SolverRecord { status, ..record })
 }
 
 /// Bisection for the largest decay rate in (lo, hi) that `test` finds feasible, to `rel_tol` of the rate:
