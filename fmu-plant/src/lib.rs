@@ -54,6 +54,8 @@ impl Model for UnifiedChaoticSystem {
         default_stop_time: 30.0,
         default_step_size: 1e-3,
     };
+    /// The importer's tolerance (fmi2SetupExperiment) is the adaptive solver's relative tolerance.
+    const TOLERANCE: Option<Var> = Some(Var::RelTol);
 
     fn initialize(v: &mut Values<Var>, _t: f64) {
         for (state, initial) in STATE.into_iter().zip(INITIAL) {

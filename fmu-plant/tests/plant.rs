@@ -168,6 +168,24 @@ fn parameter_ranges_are_checked_before_initialization() {
 }
 
 #[test]
+fn setup_experiment_tolerance_becomes_rel_tol() {
+    let p = Harness::<Plant>::new("plant");
+    assert_eq!(p.setup_with_tolerance(1e-8), fmi2OK);
+    p.enter_initialization();
+    assert_eq!(p.reals(&[Var::RelTol as u32]), vec![1e-8]);
+    // A value set afterwards wins.
+    p.set_real(&[Var::RelTol as u32], &[1e-9]);
+    assert_eq!(p.reals(&[Var::RelTol as u32]), vec![1e-9]);
+
+    let q = Harness::<Plant>::new("plant");
+    assert_eq!(q.setup_with_tolerance(0.5), fmu_runtime::fmi2::fmi2Status::fmi2Warning);
+    let log = q.take_log();
+    assert!(log[0].message.contains("tolerance = 0.5 ignored: rel_tol = 0.5 is outside its range"), "{log:?}");
+    q.enter_initialization();
+    assert_eq!(q.reals(&[Var::RelTol as u32]), vec![1e-11], "the default stays");
+}
+
+#[test]
 fn blow_up_is_discarded_and_the_last_good_state_kept() {
     // Finite but enormous initial values overflow within the first step.
     for solver in [0, 1] {

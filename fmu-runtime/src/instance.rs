@@ -101,6 +101,18 @@ impl<M: Model> Instance<M> {
         self.time = start;
         self.stop_time = stop;
         self.trace(|| format!("startTime = {start}, stopTime = {stop:?}, tolerance = {tolerance:?}"));
+        // FMI 2.0: a defined tolerance is for the slave's error-controlled solver. It becomes the model's
+        // tolerance variable (a value set for that variable afterwards still wins).
+        if let (Some(tolerance), Some(v)) = (tolerance, M::TOLERANCE) {
+            if let Some(why) = self.reject(v, tolerance) {
+                return Err(Notice {
+                    status: fmi2Status::fmi2Warning,
+                    message: format!("tolerance = {tolerance} ignored: {why}"),
+                });
+            }
+            *self.values.slot_mut(v.index()) = tolerance;
+            self.dirty = true;
+        }
         Ok(())
     }
 

@@ -77,6 +77,10 @@ pub trait Model: 'static {
     /// that follows a set, and on leaving initialization mode.
     fn initialize(_values: &mut Values<Self::Var>, _t: f64) {}
 
+    /// The variable that takes the `tolerance` of fmi2SetupExperiment when the importer defines one (the
+    /// relative tolerance of an error-controlled solver); None: the model has no use for it.
+    const TOLERANCE: Option<Self::Var> = None;
+
     /// Checks the parameters together, on leaving initialization mode (ranges of single values are
     /// checked from the table on every set). An `Err` names the parameters and values; the call then
     /// returns fmi2Error and the instance stays in initialization mode.

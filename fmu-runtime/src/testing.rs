@@ -120,6 +120,9 @@ impl<M: Model> Harness<M> {
     pub fn setup(&self, start: f64, stop: Option<f64>) -> fmi2Status {
         unsafe { ffi::setup_experiment::<M>(self.component, 0, 0.0, start, stop.is_some() as c_int, stop.unwrap_or(0.0)) }
     }
+    pub fn setup_with_tolerance(&self, tolerance: f64) -> fmi2Status {
+        unsafe { ffi::setup_experiment::<M>(self.component, 1, tolerance, 0.0, 0, 0.0) }
+    }
     pub fn enter_initialization(&self) -> fmi2Status {
         unsafe { ffi::enter_initialization_mode::<M>(self.component) }
     }
