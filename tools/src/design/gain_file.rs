@@ -156,7 +156,8 @@ impl GainFile {
 
     pub fn read(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).with_context(|| format!("reading gain file {}", path.display()))?;
-        let file: GainFile = serde_json::from_str(&text).with_context(|| format!("gain file {}", path.display()))?;
+        let file: GainFile = serde_path_to_error::deserialize(&mut serde_json::Deserializer::from_str(&text))
+            .map_err(|e| anyhow::anyhow!("gain file {}: field \"{}\": {}", path.display(), e.path(), e.inner()))?;
         if file.format != FORMAT {
             anyhow::bail!("gain file {}: field \"format\" is {:?}, expected {FORMAT:?}", path.display(), file.format);
         }
