@@ -225,11 +225,17 @@ fn unknown<V: VariableSet>(v: V, deps: &[V]) -> UnknownElement {
 /// Start values that replace the table's, for values fixed when a binary is built (the controller's gain).
 pub type Starts<'a, V> = &'a [(V, f64)];
 
-fn scalar_variable<V: VariableSet>(v: V, starts: Starts<V>) -> ScalarVariable {
-    let mut spec: Variable<V> = *v.spec();
+/// A variable's declaration with its start value replaced where `starts` names it.
+pub fn declared<V: VariableSet>(v: V, starts: Starts<V>) -> Variable<V> {
+    let mut spec = *v.spec();
     if let Some((_, start)) = starts.iter().find(|(w, _)| *w == v) {
         spec.start = Some(*start);
     }
+    spec
+}
+
+fn scalar_variable<V: VariableSet>(v: V, starts: Starts<V>) -> ScalarVariable {
+    let spec = declared(v, starts);
     let s = &spec;
     let int = |x: Option<f64>| x.map(|x| x as i32);
     let ty = match s.ty {

@@ -16,10 +16,7 @@ pub fn index_html_with<M: Model>(starts: crate::description::Starts<M::Var>) -> 
     let info = &M::INFO;
     let mut rows = String::new();
     for &v in M::Var::ALL {
-        let mut spec = *v.spec();
-        if let Some((_, start)) = starts.iter().find(|(w, _)| *w == v) {
-            spec.start = Some(*start);
-        }
+        let spec = crate::description::declared(v, starts);
         let s = &spec;
         let show = |x: Option<f64>| x.map_or(String::new(), |x| s.format_value(x));
         rows.push_str(&format!(
