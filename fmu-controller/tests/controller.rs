@@ -108,6 +108,12 @@ fn variable_table_is_consistent() {
     fmu_runtime::check_table::<Var>().unwrap();
 }
 
+#[test]
+fn equations_write_only_calculated_variables() {
+    let inputs = [(Var::Xm, M[0]), (Var::Ym, M[1]), (Var::Zm, M[2]), (Var::Xs, S[0]), (Var::Ys, S[1]), (Var::Zs, S[2])];
+    fmu_runtime::testing::check_writes_calculated_only::<C>(&inputs, 0.0, 1e-3).unwrap();
+}
+
 /// Issue 14, finding 6: e_norm is computed without overflow (it was inf once |e| > 1.3e154) and its
 /// directional derivative stays right (it was 0 where it is -1).
 #[test]

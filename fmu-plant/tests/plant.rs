@@ -39,6 +39,14 @@ fn variable_table_is_consistent() {
 }
 
 #[test]
+fn equations_and_step_write_only_calculated_variables() {
+    let inputs = [(Var::Alpha, 0.4), (Var::U1, 1.5), (Var::U2, -2.0), (Var::U3, 0.25)];
+    fmu_runtime::testing::check_writes_calculated_only::<Plant>(&inputs, 0.0, 1e-2).unwrap();
+    let rk4 = [(Var::Solver, 1.0), (Var::Alpha, 1.0)];
+    fmu_runtime::testing::check_writes_calculated_only::<Plant>(&rk4, 3.0, 1e-2).unwrap();
+}
+
+#[test]
 fn starts_at_the_initial_value_parameters() {
     let p = Harness::<Plant>::new("plant");
     p.setup(0.0, None);

@@ -4,8 +4,9 @@
 use crate::fmi2::fmi2Status;
 use crate::logger::Logger;
 use crate::model::{Model, Values};
+use crate::rules::Phase;
 use crate::state_machine::{Interface, State};
-use crate::variable::{is_state, Causality, Type, Variability, VariableSet};
+use crate::variable::{is_state, Causality, Type, Variability, Variable, VariableSet};
 
 /// A call's outcome other than plain success: the status to return and the message that explains it.
 /// A `Warning` means the call did its work; anything worse means it changed nothing.
@@ -41,12 +42,47 @@ pub(crate) fn check_experiment(start: f64, stop: Option<f64>) -> Result<(), Stri
 
 /// The first calculated value (an output, or a local such as a state derivative) whose value its
 /// declaration does not allow (not finite, outside its range).
-#[inline]
+#[inline(always)]
 pub(crate) fn invalid_output<V: VariableSet>(values: &Values<V>) -> Option<String> {
-    V::ALL
-        .iter()
-        .filter(|v| matches!(v.spec().causality, Causality::Output | Causality::Local))
-        .find_map(|&v| v.spec().check_value(values.real(v)))
+    let slots = values.as_slice();
+    if V::CALCULATED.iter().all(|&i| V::RULES[i as usize].holds(slots[i as usize])) {
+        return None;
+    }
+    explain_invalid_output(values)
+}
+
+/// The message for [`invalid_output`], from the declarations; off the hot path.
+#[cold]
+#[inline(never)]
+fn explain_invalid_output<V: VariableSet>(values: &Values<V>) -> Option<String> {
+    V::CALCULATED.iter().find_map(|&i| {
+        let v = V::ALL[i as usize];
+        v.spec().check_value(values.real(v))
+    })
+}
+
+/// Why a variable may not be set to this value in this state, if it may not: the declarations' verdict,
+/// which the compiled rules (`rules::Rule::admits`) must reproduce (tested).
+pub fn refusal<V>(s: &Variable<V>, state: State, value: f64) -> Option<String> {
+    if !s.is_settable() {
+        return Some(format!("{} cannot be set: its causality is {}", s.name, s.causality.fmi_name()));
+    }
+    if state.is_past_initialization() && s.causality == Causality::Parameter && s.variability == Variability::Fixed {
+        return Some(format!(
+            "{} is a fixed parameter: it can only be set before fmi2ExitInitializationMode (value {})",
+            s.name,
+            s.format_value(value)
+        ));
+    }
+    let continuous_input = s.causality == Causality::Input && s.variability == Variability::Continuous;
+    if state == State::ContinuousTimeMode && !continuous_input {
+        return Some(format!(
+            "{} = {} cannot be set in continuous-time mode: only continuous inputs can, the rest at events",
+            s.name,
+            s.format_value(value)
+        ));
+    }
+    s.check_value(value)
 }
 
 pub struct Instance<M: Model> {
@@ -55,7 +91,8 @@ pub struct Instance<M: Model> {
     pub(crate) state: State,
     pub(crate) guid: String,
     pub(crate) values: Values<M::Var>,
-    /// The values before a step or an evaluation, put back if it fails: no state is lost or half-changed.
+    /// The calculated values before a step or an evaluation, put back if it fails: no state is lost or
+    /// half-changed. Only those slots are kept (`Values::copy_calculated_from`); the rest are stale.
     saved: Values<M::Var>,
     pub(crate) time: f64,
     pub(crate) start_time: f64,
@@ -104,7 +141,7 @@ impl<M: Model> Instance<M> {
         if !self.dirty {
             return Ok(());
         }
-        self.saved.copy_from(&self.values);
+        self.saved.copy_calculated_from(&self.values);
         let initializing = self.state == State::InitializationMode;
         if initializing {
             M::initialize(&mut self.values, self.time);
@@ -114,7 +151,7 @@ impl<M: Model> Instance<M> {
         }
         M::evaluate(&mut self.values, self.time);
         if let Some(why) = invalid_output(&self.values) {
-            self.values.copy_from(&self.saved);
+            self.values.copy_calculated_from(&self.saved);
             return Err(error(format!(
                 "{why}: the outputs at t = {:?} cannot be computed from these inputs",
                 self.time
@@ -192,7 +229,6 @@ impl<M: Model> Instance<M> {
     }
 
     /// The variable behind a value reference, if it exists and has the type of the calling function.
-    #[inline(always)]
     fn variable(&self, vr: u32, ty: Type) -> Result<M::Var, Notice> {
         let v = M::Var::from_vr(vr).ok_or_else(|| error(format!("unknown value reference {vr}")))?;
         let spec = v.spec();
@@ -210,58 +246,60 @@ impl<M: Model> Instance<M> {
     /// Reads variables of one type into `out` (converted by `convert`). Nothing is written on error.
     #[inline]
     pub fn get<T>(&mut self, ty: Type, vrs: &[u32], out: &mut [T], convert: impl Fn(f64) -> T) -> Outcome {
-        for &vr in vrs {
-            self.variable(vr, ty)?;
+        let rules = M::Var::RULES;
+        if !vrs.iter().all(|&vr| rules.get(vr as usize).is_some_and(|rule| rule.is(ty))) {
+            self.explain_get(ty, vrs)?;
         }
         self.refresh()?;
+        let values = self.values.as_slice();
         for (slot, &vr) in out.iter_mut().zip(vrs) {
-            *slot = convert(self.values.as_slice()[vr as usize]);
+            *slot = convert(values[vr as usize]);
         }
         Ok(())
     }
 
+    /// The refusal of a get that the rules did not admit, from the declarations; off the hot path.
+    #[cold]
+    #[inline(never)]
+    fn explain_get(&self, ty: Type, vrs: &[u32]) -> Outcome {
+        vrs.iter().try_for_each(|&vr| self.variable(vr, ty).map(|_| ()))
+    }
+
     /// Why this variable may not take this value now, if it may not.
-    #[inline(always)]
     fn reject(&self, v: M::Var, value: f64) -> Option<String> {
-        let s = v.spec();
-        if !s.is_settable() {
-            return Some(format!("{} cannot be set: its causality is {}", s.name, s.causality.fmi_name()));
-        }
-        if self.state.is_past_initialization()
-            && s.causality == Causality::Parameter
-            && s.variability == Variability::Fixed
-        {
-            return Some(format!(
-                "{} is a fixed parameter: it can only be set before fmi2ExitInitializationMode (value {})",
-                s.name,
-                s.format_value(value)
-            ));
-        }
-        let continuous_input = s.causality == Causality::Input && s.variability == Variability::Continuous;
-        if self.state == State::ContinuousTimeMode && !continuous_input {
-            return Some(format!(
-                "{} = {} cannot be set in continuous-time mode: only continuous inputs can, the rest at events",
-                s.name,
-                s.format_value(value)
-            ));
-        }
-        s.check_value(value)
+        refusal(v.spec(), self.state, value)
     }
 
     /// Writes variables of one type, `value(i)` for `vrs[i]`: all of them or, if any is rejected, none.
     /// Two passes (check all, then write) keep the hot path free of allocations.
     #[inline]
     pub fn set(&mut self, ty: Type, vrs: &[u32], value: impl Fn(usize) -> f64) -> Outcome {
+        let (rules, phase) = (M::Var::RULES, Phase::of(self.state));
+        let admitted = vrs
+            .iter()
+            .enumerate()
+            .all(|(i, &vr)| rules.get(vr as usize).is_some_and(|rule| rule.admits(ty, phase, value(i))));
+        if !admitted {
+            self.explain_set(ty, vrs, &value)?;
+        }
+        let values = self.values.as_mut_slice();
+        for (i, &vr) in vrs.iter().enumerate() {
+            values[vr as usize] = value(i);
+        }
+        self.dirty = true;
+        Ok(())
+    }
+
+    /// The refusal of a set that the rules did not admit, from the declarations; off the hot path.
+    #[cold]
+    #[inline(never)]
+    fn explain_set(&self, ty: Type, vrs: &[u32], value: &dyn Fn(usize) -> f64) -> Outcome {
         for (i, &vr) in vrs.iter().enumerate() {
             let v = self.variable(vr, ty)?;
             if let Some(why) = self.reject(v, value(i)) {
                 return Err(error(why));
             }
         }
-        for (i, &vr) in vrs.iter().enumerate() {
-            *self.values.slot_mut(vr as usize) = value(i);
-        }
-        self.dirty = true;
         Ok(())
     }
 
@@ -292,7 +330,7 @@ impl<M: Model> Instance<M> {
         // No evaluation first: a step reads inputs, parameters and states, never the evaluated outputs, and
         // leaves the outputs due for evaluation at t + h anyway.
         if !M::STEP_WRITES_ONLY_ON_SUCCESS {
-            self.saved.copy_from(&self.values);
+            self.saved.copy_calculated_from(&self.values);
         }
         let outcome = M::do_step(&mut self.values, t, h).map_err(|failure| failure.0);
         // A model whose step writes only on success promises valid outputs when it succeeds (nothing could
@@ -310,7 +348,7 @@ impl<M: Model> Instance<M> {
             }
             Err(why) => {
                 if !M::STEP_WRITES_ONLY_ON_SUCCESS {
-                    self.values.copy_from(&self.saved);
+                    self.values.copy_calculated_from(&self.saved);
                 }
                 self.state = State::StepFailed;
                 self.terminated = true;
@@ -368,7 +406,7 @@ impl<M: Model> Instance<M> {
             Err(refusal) => {
                 // A refused call changes nothing: not even the outputs refresh brought up to date.
                 if was_dirty {
-                    self.values.copy_from(&self.saved);
+                    self.values.copy_calculated_from(&self.saved);
                     self.dirty = true;
                 }
                 Err(refusal)

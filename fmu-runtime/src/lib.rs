@@ -18,6 +18,7 @@ pub mod me;
 pub mod me_ffi;
 pub mod me_state_machine;
 pub mod model;
+pub mod rules;
 pub mod snapshot;
 pub mod state_machine;
 #[cfg(feature = "testing")]

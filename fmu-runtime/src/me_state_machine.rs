@@ -57,6 +57,7 @@ const fn allowed(call: Call) -> u16 {
     }
 }
 
+#[inline(always)]
 pub fn allows(call: Call, state: State) -> bool {
     allowed(call) & state.bit() != 0
 }

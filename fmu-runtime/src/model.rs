@@ -53,11 +53,24 @@ impl<V: VariableSet> Values<V> {
     pub fn as_slice(&self) -> &[f64] {
         &self.slots
     }
+    pub(crate) fn as_mut_slice(&mut self) -> &mut [f64] {
+        &mut self.slots
+    }
     pub(crate) fn slot_mut(&mut self, index: usize) -> &mut f64 {
         &mut self.slots[index]
     }
     pub(crate) fn copy_from(&mut self, other: &Self) {
         self.slots.copy_from_slice(&other.slots);
+    }
+    /// Copies the calculated values only: all a model's equations and step may write (the [`Model`]
+    /// contract), so all a failed evaluation or step has to put back. A handful of moves, where copying
+    /// the whole table is a call to memmove.
+    #[inline(always)]
+    pub(crate) fn copy_calculated_from(&mut self, other: &Self) {
+        let (to, from) = (self.table_mut(), other.table());
+        for &i in V::CALCULATED {
+            to[i as usize] = from[i as usize];
+        }
     }
     pub(crate) fn from_slots(slots: Vec<f64>) -> Option<Self> {
         (slots.len() == V::ALL.len()).then_some(Values { slots, _vars: std::marker::PhantomData })
@@ -82,6 +95,10 @@ pub struct ModelInfo {
 
 /// A model on the shared FMI 2.0 runtime, for co-simulation and model exchange alike. All methods are
 /// plain Rust on [`Values`]: the runtime does the FMI state machines, checking, logging and memory.
+///
+/// A model writes only the variables it calculates (outputs and locals: states, derivatives, discrete
+/// locals); inputs and parameters are the importer's. The runtime relies on it to put back no more than
+/// those after a failed evaluation or step, and `testing::check_writes_calculated_only` tests it.
 ///
 /// Model exchange needs no more than this: the continuous states and their derivatives are variables of
 /// the table (`Variable::derivative`), [`Model::evaluate`] computes the derivatives, and a model whose

@@ -250,6 +250,7 @@ impl Call {
     }
 
     /// Whether the interface's table allows this call in this state.
+    #[inline(always)]
     pub fn is_allowed(self, interface: Interface, state: State) -> bool {
         match interface {
             Interface::CoSimulation => self.is_allowed_in(state),

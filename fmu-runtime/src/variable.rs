@@ -49,10 +49,11 @@ pub enum Initial {
 /// The FMI base type of a variable. Every value is held as an `f64` in the instance (Booleans as 0/1,
 /// Integers exactly); the type decides which fmi2Get/Set function may touch it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
 pub enum Type {
-    Real,
-    Integer,
-    Boolean,
+    Real = 0,
+    Integer = 1,
+    Boolean = 2,
 }
 
 impl Type {
@@ -261,6 +262,10 @@ pub trait VariableSet: Copy + Eq + std::fmt::Debug + 'static {
     const ALL: &'static [Self];
     fn vr(self) -> u32;
     fn spec(self) -> &'static Variable<Self>;
+    /// The table compiled for the hot path, in value-reference order (`RULES[i]` is `ALL[i]`'s).
+    const RULES: &'static [crate::rules::Rule];
+    /// The value references of the variables the model calculates (outputs and locals), in table order.
+    const CALCULATED: &'static [u32];
     fn from_vr(vr: u32) -> Option<Self> {
         Self::ALL.get(vr as usize).copied()
     }
@@ -279,14 +284,24 @@ macro_rules! variables {
         #[repr(u32)]
         $vis enum $name { $($(#[$vmeta])* $var),+ }
 
+        impl $name {
+            const TABLE: &'static [$crate::Variable<$name>; [$(stringify!($var)),+].len()] = &[$($spec),+];
+        }
+
         impl $crate::VariableSet for $name {
             const ALL: &'static [Self] = &[$($name::$var),+];
+            const RULES: &'static [$crate::rules::Rule] = &$crate::rules::rules($name::TABLE);
+            const CALCULATED: &'static [u32] = &{
+                const CALCULATED: usize = $crate::rules::count_calculated($name::TABLE);
+                $crate::rules::calculated::<$name, { [$(stringify!($var)),+].len() }, CALCULATED>($name::TABLE)
+            };
+            #[inline(always)]
             fn vr(self) -> u32 {
                 self as u32
             }
+            #[inline(always)]
             fn spec(self) -> &'static $crate::Variable<Self> {
-                const SPECS: &[$crate::Variable<$name>] = &[$($spec),+];
-                &SPECS[self as usize]
+                &$name::TABLE[self as usize]
             }
         }
     };
@@ -311,6 +326,20 @@ pub fn is_state<V: VariableSet>(v: V) -> bool {
 /// Consistency rules of a variable table that the type system cannot express; the description writer
 /// and every model's tests call this.
 pub fn check_table<V: VariableSet>() -> Result<(), String> {
+    for v in V::ALL {
+        let s = v.spec();
+        let (low, high) = crate::rules::type_range(s.ty);
+        let within = |bound: f64| (low..=high).contains(&bound);
+        if !s.min.map_or(true, within) || !s.max.map_or(true, within) {
+            return Err(format!(
+                "{}: range [{:?}, {:?}] is not within [{low:?}, {high:?}] of its type",
+                s.name, s.min, s.max
+            ));
+        }
+    }
+    if let Some(why) = crate::rules::disagreement::<V>() {
+        return Err(why);
+    }
     let mut names = std::collections::HashSet::new();
     for (i, &v) in V::ALL.iter().enumerate() {
         let s = v.spec();

@@ -107,6 +107,14 @@ fn variable_table_is_consistent() {
     fmu_runtime::check_table::<Var>().unwrap();
 }
 
+#[test]
+fn equations_write_only_calculated_variables() {
+    for law in 0..=5 {
+        let inputs = [(Var::Law, f64::from(law)), (Var::SamplePeriod, 0.25), (Var::EnableLaw, 1.0)];
+        fmu_runtime::testing::check_writes_calculated_only::<L>(&inputs, 1.3, 1e-3).unwrap();
+    }
+}
+
 /// Issue 14, finding 6: alpha is never returned outside its declared [0, 1] (the sine at t = 1e303 with
 /// omega = 1e6 gave NaN with fmi2OK): the FMU refuses to leave initialization at such a time, naming alpha.
 #[test]

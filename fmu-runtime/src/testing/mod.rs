@@ -367,3 +367,30 @@ impl<M: Model> Harness<M> {
         info
     }
 }
+
+/// Checks a model's half of the [`Model`] contract the runtime relies on to put back only the calculated
+/// values after a failed evaluation or step: its equations and its step write no input and no parameter.
+/// Runs initialize, update_discrete, evaluate and a step of `h` from `t` on the start values with
+/// `inputs` set; `Err` names the first variable written that should not have been.
+pub fn check_writes_calculated_only<M: Model>(inputs: &[(M::Var, f64)], t: f64, h: f64) -> Result<(), String> {
+    use crate::variable::VariableSet;
+    let mut values = crate::model::Values::<M::Var>::start();
+    for &(v, x) in inputs {
+        values.set_real(v, x);
+    }
+    let before = values.clone();
+    M::initialize(&mut values, t);
+    M::update_discrete(&mut values, t);
+    M::evaluate(&mut values, t);
+    let _ = M::do_step(&mut values, t, h);
+    M::update_discrete(&mut values, t + h);
+    M::evaluate(&mut values, t + h);
+    let calculated = <M::Var as VariableSet>::CALCULATED;
+    for (i, &v) in <M::Var as VariableSet>::ALL.iter().enumerate() {
+        let (was, is) = (before.as_slice()[i], values.as_slice()[i]);
+        if !calculated.contains(&(i as u32)) && was.to_bits() != is.to_bits() {
+            return Err(format!("{v:?} is not calculated but was written: {was:?} -> {is:?}"));
+        }
+    }
+    Ok(())
+}
