@@ -18,10 +18,17 @@ pub fn control(k: &[f64; 3], master: &State, slave: &State) -> State {
     [linear, zm * e[0] + xs * e[2] + linear, -ym * e[0] - xs * e[1] + linear]
 }
 
-/// The Euclidean norm without overflow or underflow: where squaring is safe (the largest component
-/// within 1e-150..1e150, or zero) the plain formula, bit for bit; otherwise scaled by the largest
-/// component, so that |e| up to the largest f64 is finite (unscaled, e_norm was inf above 1.3e154).
+/// The Euclidean norm without overflow or underflow: where squaring is safe (the sum of squares within
+/// 1e-300..1e300, or the largest component within 1e-150..1e150, or zero) the plain formula, bit for bit;
+/// otherwise scaled by the largest component, so that |e| up to the largest f64 is finite (unscaled,
+/// e_norm was inf above 1.3e154). The sum is tested first: it is what the plain formula computes anyway,
+/// and finding the largest component (NaN-aware maxima) is a chain of a dozen instructions on the path
+/// of every evaluation.
 pub fn norm(e: &State) -> f64 {
+    let sum = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+    if (SAFE_SUM_SMALLEST..=SAFE_SUM_LARGEST).contains(&sum) {
+        return sum.sqrt();
+    }
     let largest = e[0].abs().max(e[1].abs()).max(e[2].abs());
     if largest == 0.0 || (SAFE_SMALLEST..=SAFE_LARGEST).contains(&largest) {
         return (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
@@ -36,6 +43,10 @@ pub fn norm(e: &State) -> f64 {
 /// Where the square of the largest component, and the sum of three such squares, is a normal f64.
 const SAFE_LARGEST: f64 = 1e150;
 const SAFE_SMALLEST: f64 = 1e-150;
+/// Where a sum of three squares is far from overflow and from the subnormals: every component is then
+/// below 1e150 and no square that matters to the sum's last bit underflows.
+const SAFE_SUM_LARGEST: f64 = 1e300;
+const SAFE_SUM_SMALLEST: f64 = 1e-300;
 
 #[cfg(test)]
 mod tests {
