@@ -53,13 +53,22 @@ fn cargo_rustc() -> Command {
     command
 }
 
+/// Code generation options for the model crate of a packaged binary (the crate where the runtime's
+/// generic FMI functions and the model's equations are compiled together). LLVM's SLP vectorizer packs
+/// the models' 3-vectors into SSE pairs that cost more in shuffles, and in loads of values just stored
+/// as scalars, than they save: without it the Dormand-Prince step is 10% faster and nothing is slower
+/// (tools/bench/fmu_vs_c.sh, docs/speed.md). It changes no result: no floating-point operation is
+/// reordered or fused, which the benchmark checks bit for bit.
+const MODEL_CODEGEN: &[&str] = &["-C", "llvm-args=-vectorize-slp=false"];
+
 /// Builds the model's cdylib with its FMI exports and returns the library's path.
 fn build_binary(fmu: &Fmu, packaging: &Packaging) -> Result<PathBuf> {
     let output = cargo_rustc()
         .current_dir(workspace_root())
         .env("SYNCFMU_GAINS", &packaging.gains_path)
         .args(["--release", "--lib", "--crate-type", "cdylib", "--features", "fmi-export"])
-        .args(["-p", fmu.package, "--message-format", "json-render-diagnostics"])
+        .args(["-p", fmu.package, "--message-format", "json-render-diagnostics", "--"])
+        .args(MODEL_CODEGEN)
         .stderr(std::process::Stdio::inherit())
         .output()
         .with_context(|| format!("running cargo to build {}", fmu.package))?;
