@@ -137,10 +137,15 @@ pub fn package(fmu: &Fmu, packaging: &Packaging, out: &Path) -> Result<PathBuf> 
     entries.extend(description.extra);
     let file = std::fs::File::create(&path).with_context(|| format!("creating {}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
-    let options = zip::write::SimpleFileOptions::default()
+    let deflated = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .unix_permissions(0o644);
+    // The binary is stored, not deflated: every importer unpacks the FMU before it loads it, and inflating
+    // 700 KB of machine code was most of the Rust master's time to load three FMUs (about 20 of 23 ms on a
+    // loaded machine). The FMU grows from about 325 to 710 KB.
+    let stored = deflated.compression_method(zip::CompressionMethod::Stored);
     for (name, bytes) in entries {
+        let options = if name.starts_with("binaries/") { stored } else { deflated };
         zip.start_file(name.as_str(), options).with_context(|| format!("adding {name} to {}", path.display()))?;
         zip.write_all(&bytes)?;
     }

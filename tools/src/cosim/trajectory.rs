@@ -129,24 +129,40 @@ impl Trajectory {
     }
 
     /// Writes the rows as CSV with a header of variable names; floats in shortest round-trip form, as
-    /// Rust's `{:?}` writes them. Each number goes straight into the buffered file.
+    /// Rust's `{:?}` writes them. Formatting the numbers is most of the cost (S1: 480 000 of them, about
+    /// 10 ms on one core), so the rows are cut into one block per core, formatted side by side, and the
+    /// blocks written in order: the same bytes as one thread would write.
     pub fn write_csv(&self, path: &Path) -> Result<()> {
-        let file = std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
-        let mut f = std::io::BufWriter::with_capacity(1 << 16, file);
-        let mut text = FloatText::default();
-        writeln!(f, "{}", FIELDS.join(","))?;
-        for r in &self.rows {
-            for (i, x) in r.values().into_iter().enumerate() {
-                if i > 0 {
-                    f.write_all(b",")?;
-                }
-                f.write_all(text.format(x).as_bytes())?;
-            }
-            f.write_all(b"\n")?;
-        }
-        f.flush().with_context(|| format!("writing {}", path.display()))?;
-        Ok(())
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        // Blocks of at least 4096 rows: a short run is not worth a thread.
+        let block = self.rows.len().div_ceil(cores).max(4096);
+        let blocks: Vec<Vec<u8>> = std::thread::scope(|scope| {
+            let workers: Vec<_> = self.rows.chunks(block).map(|rows| scope.spawn(move || csv_rows(rows))).collect();
+            workers.into_iter().map(|w| w.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))).collect()
+        });
+        let write = || -> std::io::Result<()> {
+            let mut f = std::fs::File::create(path)?;
+            writeln!(f, "{}", FIELDS.join(","))?;
+            blocks.iter().try_for_each(|b| f.write_all(b))
+        };
+        write().with_context(|| format!("writing {}", path.display()))
     }
+}
+
+/// The CSV lines of these rows.
+fn csv_rows(rows: &[Row]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(rows.len() * 16 * 20);
+    let mut text = FloatText::default();
+    for r in rows {
+        for (i, x) in r.values().into_iter().enumerate() {
+            if i > 0 {
+                out.push(b',');
+            }
+            out.extend_from_slice(text.format(x).as_bytes());
+        }
+        out.push(b'\n');
+    }
+    out
 }
 
 /// Shortest round-trip text of an f64 in the notation of Rust's `{:?}` (exponent below 1e-4 and from 1e16
