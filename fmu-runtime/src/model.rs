@@ -3,28 +3,29 @@
 use crate::variable::VariableSet;
 
 /// Every variable's value, indexed by value reference. Booleans are 0/1 and Integers exact; the
-/// variable table says which type each slot is.
+/// variable table says which type each slot is. The values are held inline (an array of the table's
+/// length, `VariableSet::Slots`), not behind a pointer: every call reaches them in one load less.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Values<V: VariableSet> {
-    slots: Vec<f64>,
-    _vars: std::marker::PhantomData<V>,
+    slots: V::Slots,
 }
 
 impl<V: VariableSet> Values<V> {
     /// The start values of the table (0 where a variable has none: calculated outputs).
     pub fn start() -> Self {
-        let slots = V::ALL.iter().map(|v| v.spec().start.unwrap_or(0.0)).collect();
-        Values { slots, _vars: std::marker::PhantomData }
+        let mut slots = V::zeroed();
+        for (slot, v) in slots.as_mut().iter_mut().zip(V::ALL) {
+            *slot = v.spec().start.unwrap_or(0.0);
+        }
+        Values { slots }
     }
-    /// The slots as the table's length: after this one check (slots always have it), the index of any
-    /// variable is in range, so a model's reads and writes carry no bounds check each.
     #[inline(always)]
     fn table(&self) -> &[f64] {
-        &self.slots[..V::ALL.len()]
+        self.slots.as_ref()
     }
     #[inline(always)]
     fn table_mut(&mut self) -> &mut [f64] {
-        &mut self.slots[..V::ALL.len()]
+        self.slots.as_mut()
     }
     #[inline]
     pub fn real(&self, v: V) -> f64 {
@@ -51,16 +52,16 @@ impl<V: VariableSet> Values<V> {
         self.table_mut()[v.index()] = value as f64;
     }
     pub fn as_slice(&self) -> &[f64] {
-        &self.slots
+        self.slots.as_ref()
     }
     pub(crate) fn as_mut_slice(&mut self) -> &mut [f64] {
-        &mut self.slots
+        self.slots.as_mut()
     }
     pub(crate) fn slot_mut(&mut self, index: usize) -> &mut f64 {
-        &mut self.slots[index]
+        &mut self.slots.as_mut()[index]
     }
     pub(crate) fn copy_from(&mut self, other: &Self) {
-        self.slots.copy_from_slice(&other.slots);
+        self.slots = other.slots;
     }
     /// Copies the calculated values only: all a model's equations and step may write (the [`Model`]
     /// contract), so all a failed evaluation or step has to put back. A handful of moves, where copying
@@ -73,7 +74,11 @@ impl<V: VariableSet> Values<V> {
         }
     }
     pub(crate) fn from_slots(slots: Vec<f64>) -> Option<Self> {
-        (slots.len() == V::ALL.len()).then_some(Values { slots, _vars: std::marker::PhantomData })
+        let mut values = Values { slots: V::zeroed() };
+        (slots.len() == V::ALL.len()).then(|| {
+            values.as_mut_slice().copy_from_slice(&slots);
+            values
+        })
     }
 }
 

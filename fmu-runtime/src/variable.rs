@@ -262,6 +262,10 @@ pub trait VariableSet: Copy + Eq + std::fmt::Debug + 'static {
     const ALL: &'static [Self];
     fn vr(self) -> u32;
     fn spec(self) -> &'static Variable<Self>;
+    /// The storage of one value per variable: `[f64; N]` for a table of N.
+    type Slots: Copy + AsRef<[f64]> + AsMut<[f64]> + std::fmt::Debug + PartialEq + Send + 'static;
+    /// Slots all 0.
+    fn zeroed() -> Self::Slots;
     /// The table compiled for the hot path, in value-reference order (`RULES[i]` is `ALL[i]`'s).
     const RULES: &'static [crate::rules::Rule];
     /// The value references of the variables the model calculates (outputs and locals), in table order.
@@ -290,6 +294,11 @@ macro_rules! variables {
 
         impl $crate::VariableSet for $name {
             const ALL: &'static [Self] = &[$($name::$var),+];
+            type Slots = [f64; [$(stringify!($var)),+].len()];
+            #[inline(always)]
+            fn zeroed() -> Self::Slots {
+                [0.0; [$(stringify!($var)),+].len()]
+            }
             const RULES: &'static [$crate::rules::Rule] = &$crate::rules::rules($name::TABLE);
             const CALCULATED: &'static [u32] = &{
                 const CALCULATED: usize = $crate::rules::count_calculated($name::TABLE);
