@@ -41,16 +41,9 @@ struct FmiModelDescription {
     model_structure: ModelStructure,
 }
 
-/// The capability flags say exactly what the runtime implements (me.rs).
+/// The capability flags both interfaces declare, the same for both: the runtime is one.
 #[derive(Serialize)]
-struct ModelExchange {
-    #[serde(rename = "@modelIdentifier")]
-    model_identifier: &'static str,
-    #[serde(rename = "@needsExecutionTool")]
-    needs_execution_tool: bool,
-    /// fmi2CompletedIntegratorStep does nothing here: no model has step events or delays.
-    #[serde(rename = "@completedIntegratorStepNotNeeded")]
-    completed_integrator_step_not_needed: bool,
+struct Capabilities {
     #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
     once_per_process: bool,
     #[serde(rename = "@canNotUseMemoryManagementFunctions")]
@@ -61,6 +54,32 @@ struct ModelExchange {
     serialize_state: bool,
     #[serde(rename = "@providesDirectionalDerivative")]
     directional_derivative: bool,
+}
+
+impl Capabilities {
+    fn of<M: Model>() -> Self {
+        Capabilities {
+            once_per_process: false,
+            no_memory_management: true,
+            get_set_state: true,
+            serialize_state: true,
+            directional_derivative: M::PROVIDES_DIRECTIONAL_DERIVATIVE,
+        }
+    }
+}
+
+/// The capability flags say exactly what the runtime implements (me.rs).
+#[derive(Serialize)]
+struct ModelExchange {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'static str,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: bool,
+    /// fmi2CompletedIntegratorStep does nothing here: no model has step events or delays.
+    #[serde(rename = "@completedIntegratorStepNotNeeded")]
+    completed_integrator_step_not_needed: bool,
+    #[serde(flatten)]
+    common: Capabilities,
 }
 
 /// The capability flags say exactly what the runtime implements.
@@ -78,16 +97,8 @@ struct CoSimulation {
     max_output_derivative_order: u32,
     #[serde(rename = "@canRunAsynchronuously")]
     asynchronous: bool,
-    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
-    once_per_process: bool,
-    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
-    no_memory_management: bool,
-    #[serde(rename = "@canGetAndSetFMUstate")]
-    get_set_state: bool,
-    #[serde(rename = "@canSerializeFMUstate")]
-    serialize_state: bool,
-    #[serde(rename = "@providesDirectionalDerivative")]
-    directional_derivative: bool,
+    #[serde(flatten)]
+    common: Capabilities,
 }
 
 #[derive(Serialize)]
@@ -328,11 +339,7 @@ fn document<M: Model>(guid: String, starts: Starts<M::Var>) -> FmiModelDescripti
             model_identifier: M::INFO.identifier,
             needs_execution_tool: false,
             completed_integrator_step_not_needed: true,
-            once_per_process: false,
-            no_memory_management: true,
-            get_set_state: true,
-            serialize_state: true,
-            directional_derivative: M::PROVIDES_DIRECTIONAL_DERIVATIVE,
+            common: Capabilities::of::<M>(),
         },
         co_simulation: CoSimulation {
             model_identifier: M::INFO.identifier,
@@ -341,11 +348,7 @@ fn document<M: Model>(guid: String, starts: Starts<M::Var>) -> FmiModelDescripti
             interpolate_inputs: false,
             max_output_derivative_order: 0,
             asynchronous: false,
-            once_per_process: false,
-            no_memory_management: true,
-            get_set_state: true,
-            serialize_state: true,
-            directional_derivative: M::PROVIDES_DIRECTIONAL_DERIVATIVE,
+            common: Capabilities::of::<M>(),
         },
         units: units::<M::Var>(),
         log_categories: LogCategories {

@@ -75,10 +75,24 @@ impl Interface {
     }
 }
 
-/// Every FMI 2.0 co-simulation function that takes an instance.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[repr(u8)]
-pub enum Call {
+/// Declares the [`Call`] enum and [`Call::ALL`] from one list, so the two cannot drift apart.
+macro_rules! calls {
+    ($($(#[$doc:meta])* $call:ident,)+) => {
+        /// Every FMI 2.0 function that takes an instance (co-simulation, then model exchange's own).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        #[repr(u8)]
+        pub enum Call {
+            $($(#[$doc])* $call,)+
+        }
+
+        impl Call {
+            /// Every call, in declaration order.
+            pub const ALL: &'static [Call] = &[$(Call::$call,)+];
+        }
+    };
+}
+
+calls! {
     SetDebugLogging,
     FreeInstance,
     SetupExperiment,
@@ -134,54 +148,6 @@ const FATAL: u16 = State::Fatal.bit();
 const ALIVE: u16 = INST | INIT | DONE | FAIL | TERM | ERR;
 
 impl Call {
-    /// Every call, in declaration order.
-    pub const ALL: [Call; 41] = {
-        use Call::*;
-        [
-            SetDebugLogging,
-            FreeInstance,
-            SetupExperiment,
-            EnterInitializationMode,
-            ExitInitializationMode,
-            Terminate,
-            Reset,
-            GetReal,
-            GetInteger,
-            GetBoolean,
-            GetString,
-            SetReal,
-            SetInteger,
-            SetBoolean,
-            SetString,
-            GetFMUstate,
-            SetFMUstate,
-            FreeFMUstate,
-            SerializedFMUstateSize,
-            SerializeFMUstate,
-            DeSerializeFMUstate,
-            GetDirectionalDerivative,
-            SetRealInputDerivatives,
-            GetRealOutputDerivatives,
-            DoStep,
-            CancelStep,
-            GetStatus,
-            GetRealStatus,
-            GetIntegerStatus,
-            GetBooleanStatus,
-            GetStringStatus,
-            SetTime,
-            SetContinuousStates,
-            GetContinuousStates,
-            GetDerivatives,
-            GetEventIndicators,
-            GetNominalsOfContinuousStates,
-            CompletedIntegratorStep,
-            EnterEventMode,
-            NewDiscreteStates,
-            EnterContinuousTimeMode,
-        ]
-    };
-
     /// A nonzero code for the call (its position in [`Call::ALL`] plus one), kept in an atomic while the
     /// call runs.
     pub fn code(self) -> u8 {
@@ -294,7 +260,7 @@ mod tests {
 
     #[test]
     fn call_codes_round_trip() {
-        for (i, call) in Call::ALL.into_iter().enumerate() {
+        for (i, &call) in Call::ALL.iter().enumerate() {
             assert_eq!(call as usize, i, "{call:?}: Call::ALL is out of declaration order");
             assert_eq!(Call::from_code(call.code()), Some(call));
         }
