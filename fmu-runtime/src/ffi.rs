@@ -132,7 +132,7 @@ pub(crate) unsafe fn with_instance<M: Model>(
         Err(payload) => {
             instance.state = State::Fatal;
             let text = PANIC_REPORT.with(|r| r.borrow_mut().take()).unwrap_or_else(|| panic_text(payload.as_ref()));
-            let notice = Notice { status: fmi2Status::fmi2Fatal, message: format!("internal error: {text}") };
+            let notice = Notice::new(fmi2Status::fmi2Fatal, format!("internal error: {text}"));
             refused(&instance.logger, call, notice)
         }
     }
@@ -141,7 +141,8 @@ pub(crate) unsafe fn with_instance<M: Model>(
 /// Logs a call's notice under the function's name and returns its status; out of line, off the hot path.
 #[cold]
 #[inline(never)]
-fn refused(logger: &Logger, call: Call, Notice { status, message }: Notice) -> fmi2Status {
+fn refused(logger: &Logger, call: Call, notice: Notice) -> fmi2Status {
+    let (status, message) = notice.into_parts();
     logger.log(status, &format!("{}: {message}", call.name()));
     status
 }

@@ -11,15 +11,31 @@ use crate::variable::{is_state, Causality, Type, Variability, Variable, Variable
 /// A call's outcome other than plain success: the status to return and the message that explains it.
 /// A `Warning` means the call did its work; anything worse means it changed nothing.
 #[derive(Debug)]
-pub struct Notice {
+pub struct Notice(Box<Explained>);
+
+/// What a [`Notice`] holds, boxed so that an [`Outcome`] is one pointer: the common `Ok` comes back in a
+/// register, not through memory.
+#[derive(Debug)]
+pub struct Explained {
     pub status: fmi2Status,
     pub message: String,
+}
+
+impl Notice {
+    #[cold]
+    pub fn new(status: fmi2Status, message: String) -> Notice {
+        Notice(Box::new(Explained { status, message }))
+    }
+    pub fn into_parts(self) -> (fmi2Status, String) {
+        let Explained { status, message } = *self.0;
+        (status, message)
+    }
 }
 
 pub type Outcome = Result<(), Notice>;
 
 pub fn error(message: impl Into<String>) -> Notice {
-    Notice { status: fmi2Status::fmi2Error, message: message.into() }
+    Notice::new(fmi2Status::fmi2Error, message.into())
 }
 
 /// How far the importer's currentCommunicationPoint may differ from the FMU's own time, relative to that
@@ -171,10 +187,7 @@ impl<M: Model> Instance<M> {
         // tolerance variable (a value set for that variable afterwards still wins).
         if let (Some(tolerance), Some(v)) = (tolerance, M::TOLERANCE) {
             if let Some(why) = self.reject(v, tolerance) {
-                return Err(Notice {
-                    status: fmi2Status::fmi2Warning,
-                    message: format!("tolerance = {tolerance:?} ignored: {why}"),
-                });
+                return Err(Notice::new(fmi2Status::fmi2Warning, format!("tolerance = {tolerance:?} ignored: {why}")));
             }
             let before = self.values.real(v);
             *self.values.slot_mut(v.index()) = tolerance;
@@ -352,10 +365,10 @@ impl<M: Model> Instance<M> {
                 }
                 self.state = State::StepFailed;
                 self.terminated = true;
-                Err(Notice {
-                    status: fmi2Status::fmi2Discard,
-                    message: format!("step from t = {t:?} by h = {h:?} failed: {why}; the state of t = {t:?} is kept"),
-                })
+                Err(Notice::new(
+                    fmi2Status::fmi2Discard,
+                    format!("step from t = {t:?} by h = {h:?} failed: {why}; the state of t = {t:?} is kept"),
+                ))
             }
         }
     }
