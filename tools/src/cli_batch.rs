@@ -20,13 +20,22 @@ pub struct BatchArgs {
     /// Show every FMU log message, not only warnings and errors.
     #[arg(long)]
     verbose: bool,
+    /// Run nothing: write the cases as the master would run them, every value resolved (JSON), for
+    /// another master to run (a campaign's fmpy engine).
+    #[arg(long, value_name = "FILE")]
+    plan: Option<PathBuf>,
 }
 
 pub fn batch(args: BatchArgs) -> Result<()> {
     install_logger(args.verbose);
     let started = std::time::Instant::now();
-    let cases =
-        batch::resolve(&CaseFile::read(&args.cases)?).with_context(|| format!("case file {}", args.cases.display()))?;
+    let file = CaseFile::read(&args.cases)?;
+    let cases = batch::resolve(&file).with_context(|| format!("case file {}", args.cases.display()))?;
+    if let Some(path) = &args.plan {
+        let planned: Vec<_> = cases.iter().map(|c| c.plan()).collect();
+        let text = serde_json::to_string(&serde_json::json!({ "cases": planned }))?;
+        return std::fs::write(path, text).with_context(|| format!("writing {}", path.display()));
+    }
     let fmus = Fmus::load(&args.fmus)?;
     let rows = cases
         .iter()

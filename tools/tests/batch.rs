@@ -33,8 +33,12 @@ fn bad_case_files_name_the_field() {
             "cases[0]: slave_ic = [1.0, 2.0] must be three finite numbers",
         ),
         (
-            r#"{"cases": [{"scenario": "s1", "step_policy": "certified"}]}"#,
-            "unknown variant `certified`, expected `fixed`",
+            r#"{"cases": [{"scenario": "s1", "step_policy": "largest"}]}"#,
+            "unknown variant `largest`, expected one of `fixed`, `certified`, `adaptive`",
+        ),
+        (
+            r#"{"cases": [{"scenario": "s1", "recorded": {"points": "x.f64"}}]}"#,
+            "field \"cases[0].recorded\": missing field `wall_time_s`",
         ),
         (r#"{"cases": [{"scenario": "s99"}]}"#, "cases[0].scenario: no scenario \"s99\""),
         (r#"{"cases": [{"scenario": "s1", "gains": "nonesuch"}]}"#, "cases[0].gains: reading gain file"),
@@ -54,4 +58,31 @@ fn a_good_case_file_gets_as_far_as_the_fmus() {
     let (code, err, _) = batch("good", r#"{"cases": [{"scenario": "s1", "comm_step": 0.02, "law": {"alpha0": 0.5}}]}"#);
     assert_eq!(code, 1);
     assert!(err.contains("UnifiedChaoticSystem.fmu is missing"), "{err}");
+}
+
+#[test]
+fn a_step_policy_that_needs_the_h_star_table_names_the_gain_file_and_field() {
+    let dir = std::env::temp_dir().join(format!("syncfmu-batch-{}-nocert", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("gains/default.json");
+    let mut gain: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(root).unwrap()).unwrap();
+    gain.as_object_mut().unwrap().remove("sampled_certificate");
+    let path = dir.join("uncertified.json");
+    std::fs::write(&path, gain.to_string()).unwrap();
+    let p = path.to_str().unwrap();
+    // The fixed policy needs no table; certified and adaptive do.
+    let fixed = format!(r#"{{"cases": [{{"scenario": "s1", "gains": "{p}", "step_policy": "fixed"}}]}}"#);
+    let (code, err, _) = batch("nocert", &fixed);
+    assert_eq!(code, 1);
+    assert!(err.contains("UnifiedChaoticSystem.fmu is missing"), "{err}");
+    for policy in ["certified", "adaptive"] {
+        let text = format!(
+            r#"{{"cases": [{{"scenario": "s1"}}, {{"scenario": "s1", "gains": "{p}", "step_policy": "{policy}"}}]}}"#
+        );
+        let (code, err, out) = batch("nocert", &text);
+        assert_eq!(code, 1, "{err}");
+        let expected = format!("cases[1].step_policy = \"{policy}\": gain file {p}: field \"sampled_certificate\"");
+        assert!(err.contains(&expected), "{err}\nexpected {expected:?}");
+        assert!(!out.exists());
+    }
 }

@@ -4,12 +4,18 @@
 //! A case file is JSON: `{"cases": [{"id": 0, "seed": 1, "scenario": "s1", "gains": "default",
 //! "comm_step": 0.02, "slave_ic": [25.0, -5.0, 15.0], "law": {"seed": 1}}, ...]}`. Every field but
 //! `scenario` may be left out (the scenario's own value, or the defaults below). Each case runs through
-//! [`master::run_until`], the same code as `syncfmu simulate`, with fresh instances.
+//! [`master::run_with`], the same code as `syncfmu simulate`, with fresh instances and the case's step
+//! policy.
+//!
+//! A case may instead bring its run (`recorded`): the communication points another master computed (the
+//! fmpy engine of a campaign, tools/campaign/engine.py). Its row is then computed from those points by the
+//! same code, so both engines' rows have one schema and one definition of every figure.
 
-use super::case::{diverged_above, Outcome, Overrides, StepPolicy};
+use super::case::{diverged_above, Outcome, Overrides};
 use super::master::{self, Fmus};
 use super::scenario::Scenario;
-use super::trajectory;
+use super::step_policy::{StepPolicy, StepRule};
+use super::trajectory::{self, Row, Trajectory, FIELDS};
 use crate::design::gain_file::GainFile;
 use anyhow::{anyhow, bail, Context, Result};
 use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int64Type};
@@ -42,8 +48,9 @@ pub struct Case {
     /// Communication step (s); default: the scenario's.
     #[serde(default)]
     pub comm_step: Option<f64>,
+    /// How the master chooses each step (tools/src/cosim/step_policy.rs); default: the scenario's.
     #[serde(default)]
-    pub step_policy: StepPolicy,
+    pub step_policy: Option<StepPolicy>,
     /// The run stops once e_norm passes this (it has diverged); default [`diverged_above`] of its states.
     #[serde(default)]
     pub stop_above: Option<f64>,
@@ -57,6 +64,53 @@ pub struct Case {
     pub law: toml::Table,
     #[serde(default)]
     pub duration: Option<f64>,
+    /// The case's run made by another master: its points are read, not simulated.
+    #[serde(default)]
+    pub recorded: Option<RecordedRun>,
+}
+
+/// A run another master made of a case: its communication points as raw little-endian f64, one row of the
+/// 16 [`FIELDS`] after another (numpy's `tofile` of tests/cosim.py's result), why it stopped early (in the
+/// words of [`master::run_with`]), and its wall time.
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecordedRun {
+    pub points: std::path::PathBuf,
+    #[serde(default)]
+    pub stopped: Option<String>,
+    pub wall_time_s: f64,
+}
+
+impl RecordedRun {
+    fn read(&self, comm_step: f64) -> Result<Trajectory> {
+        let bytes = std::fs::read(&self.points).with_context(|| format!("reading {}", self.points.display()))?;
+        let width = FIELDS.len() * 8;
+        if bytes.is_empty() || bytes.len() % width != 0 {
+            bail!(
+                "{}: {} bytes is not a whole number of rows of {} f64",
+                self.points.display(),
+                bytes.len(),
+                FIELDS.len()
+            );
+        }
+        let rows = bytes
+            .chunks_exact(width)
+            .map(|chunk| {
+                let v: Vec<f64> = chunk.chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().unwrap())).collect();
+                Row {
+                    time: v[0],
+                    alpha: v[1],
+                    enable: v[2] != 0.0,
+                    master: [v[3], v[4], v[5]],
+                    slave: [v[6], v[7], v[8]],
+                    u: [v[9], v[10], v[11]],
+                    e: [v[12], v[13], v[14]],
+                    e_norm: v[15],
+                }
+            })
+            .collect();
+        Ok(Trajectory { rows, stopped: self.stopped.clone(), comm_step })
+    }
 }
 
 impl Case {
@@ -87,24 +141,28 @@ impl CaseFile {
 }
 
 /// A case made concrete: its scenario with the replacements applied, its gain and step.
-pub struct ResolvedCase {
+pub struct ResolvedCase<'a> {
     pub id: u64,
     pub seed: i64,
     pub scenario: Scenario,
     pub gain_label: String,
+    /// The gain as the case (or its scenario) names it: a name of tools/gains/ or a path.
+    pub gain_name: String,
     pub gain: Arc<GainFile>,
     pub comm_step: f64,
-    pub step_policy: StepPolicy,
+    /// The step rule of the case's policy at its step (the gain's h*(c) table for certified and adaptive).
+    pub rule: StepRule,
     pub stop_above: f64,
     /// The certified envelope's rate at this gain and step (computed once per pair: ~2 ms each).
     pub envelope_rate: f64,
     /// The law values the case replaced, as JSON (to rerun it).
     pub law_overrides: String,
+    pub recorded: Option<&'a RecordedRun>,
 }
 
 /// Resolves every case before any runs, so a bad case fails the batch at once, naming it. Scenarios and
 /// gain files are read once each.
-pub fn resolve(file: &CaseFile) -> Result<Vec<ResolvedCase>> {
+pub fn resolve(file: &CaseFile) -> Result<Vec<ResolvedCase<'_>>> {
     let mut scenarios: HashMap<String, Scenario> = HashMap::new();
     let mut gains: HashMap<String, (String, Arc<GainFile>)> = HashMap::new();
     let mut rates: HashMap<(String, u64), f64> = HashMap::new();
@@ -129,6 +187,13 @@ pub fn resolve(file: &CaseFile) -> Result<Vec<ResolvedCase>> {
             trajectory::envelope_rate(&gain.k, &gain.p_matrix(), gain.certificate.decay_rate, comm_step)
         });
         let stop_above = case.stop_above.unwrap_or_else(|| diverged_above(&scenario.master_ic, &scenario.slave_ic));
+        let policy = case.step_policy.unwrap_or(scenario.step_policy);
+        let rule = StepRule::new(policy, comm_step, gain.sampled_certificate.as_ref()).map_err(|e| {
+            anyhow!(
+                "{what}.step_policy = \"{}\": gain file {gain_name}: field \"sampled_certificate\": {e}",
+                policy.name()
+            )
+        })?;
         out.push(ResolvedCase {
             id: case.id.unwrap_or(i as u64),
             seed: case.seed,
@@ -136,10 +201,12 @@ pub fn resolve(file: &CaseFile) -> Result<Vec<ResolvedCase>> {
             envelope_rate,
             scenario,
             gain_label,
+            gain_name,
             gain,
-            step_policy: case.step_policy,
+            rule,
             stop_above,
             law_overrides,
+            recorded: case.recorded.as_ref(),
         });
     }
     Ok(out)
@@ -147,22 +214,58 @@ pub fn resolve(file: &CaseFile) -> Result<Vec<ResolvedCase>> {
 
 /// One row of a batch.
 pub struct CaseRow<'a> {
-    pub case: &'a ResolvedCase,
+    pub case: &'a ResolvedCase<'a>,
     pub outcome: Outcome,
     pub wall_time_s: f64,
 }
 
-/// Runs one case through the master.
-pub fn run_case<'a>(fmus: &Fmus, case: &'a ResolvedCase) -> Result<CaseRow<'a>> {
+/// Runs one case through the master under its step policy (or reads its recorded run).
+pub fn run_case<'a>(fmus: &Fmus, case: &'a ResolvedCase<'a>) -> Result<CaseRow<'a>> {
     let started = std::time::Instant::now();
-    // The seam for the masters' step policy: a fixed step is the only one today.
-    let trajectory = match case.step_policy {
-        StepPolicy::Fixed => {
-            master::run_until(fmus, &case.scenario, &case.gain.k, case.comm_step, Some(case.stop_above))?
+    let (trajectory, wall_time_s) = match case.recorded {
+        Some(run) => (run.read(case.comm_step)?, run.wall_time_s),
+        None => {
+            let t = master::run_with(fmus, &case.scenario, &case.gain.k, &case.rule, Some(case.stop_above))?;
+            (t, started.elapsed().as_secs_f64())
         }
     };
     let outcome = Outcome::of(&trajectory, &case.gain, case.envelope_rate, case.scenario.switches_controller());
-    Ok(CaseRow { case, outcome, wall_time_s: started.elapsed().as_secs_f64() })
+    Ok(CaseRow { case, outcome, wall_time_s })
+}
+
+/// A case as the master runs it, every value resolved: what another master needs to run the same case
+/// (`syncfmu batch --plan`).
+#[derive(serde::Serialize)]
+pub struct PlannedCase {
+    pub id: u64,
+    pub scenario: String,
+    /// The gain file's name (tools/gains/) or path, as the case gave it.
+    pub gains: String,
+    pub comm_step: f64,
+    pub step_policy: &'static str,
+    pub stop_above: f64,
+    pub duration: f64,
+    pub master_ic: [f64; 3],
+    pub slave_ic: [f64; 3],
+    /// The whole law table, the scenario's values with the case's replacements.
+    pub law: toml::Table,
+}
+
+impl ResolvedCase<'_> {
+    pub fn plan(&self) -> PlannedCase {
+        PlannedCase {
+            id: self.id,
+            scenario: self.scenario.id.clone(),
+            gains: self.gain_name.clone(),
+            comm_step: self.comm_step,
+            step_policy: self.rule.policy().name(),
+            stop_above: self.stop_above,
+            duration: self.scenario.duration,
+            master_ic: self.scenario.master_ic,
+            slave_ic: self.scenario.slave_ic,
+            law: self.scenario.law.clone(),
+        }
+    }
 }
 
 /// A Parquet column's values: required, or optional (None: null) where a case may have no value.
@@ -211,7 +314,7 @@ fn columns(rows: &[CaseRow]) -> Vec<(&'static str, Values)> {
         ("gains", Text(rows.iter().map(|r| r.case.gain_label.clone()).collect())),
         ("comm_step", col(&|r| r.case.comm_step)),
         ("duration", col(&|r| r.case.scenario.duration)),
-        ("step_policy", Text(rows.iter().map(|r| r.case.step_policy.name().to_string()).collect())),
+        ("step_policy", Text(rows.iter().map(|r| r.case.rule.policy().name().to_string()).collect())),
         ("stop_above", col(&|r| r.case.stop_above)),
         ("master_x0", col(&|r| r.case.scenario.master_ic[0])),
         ("master_y0", col(&|r| r.case.scenario.master_ic[1])),

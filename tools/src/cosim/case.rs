@@ -30,24 +30,6 @@ pub fn diverged_above(master_ic: &[f64; 3], slave_ic: &[f64; 3]) -> f64 {
 /// A run is synchronized when it did not diverge and its final e_norm is below this.
 pub const SYNCHRONIZED_BELOW: f64 = 1e-6;
 
-/// How the master chooses the communication step. Only a fixed step exists today; the masters' step policy
-/// (issue 8) adds its variants here, and the batch mode passes the case's policy on to the master.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum StepPolicy {
-    /// Every step is the case's communication step.
-    #[default]
-    Fixed,
-}
-
-impl StepPolicy {
-    pub fn name(&self) -> &'static str {
-        match self {
-            StepPolicy::Fixed => "fixed",
-        }
-    }
-}
-
 /// What a case replaces in its scenario. Each field left out keeps the scenario's own.
 #[derive(Clone, Debug, Default, clap::Args)]
 pub struct Overrides {
