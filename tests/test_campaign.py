@@ -11,6 +11,7 @@
 Kept small (2 cores): a few dozen cases of 2-3 s each."""
 
 import html
+import json
 import math
 import os
 import signal
@@ -21,6 +22,7 @@ import time
 
 import numpy as np
 import pandas as pd
+import pyarrow.csv
 import pytest
 
 from conftest import DIST, REPO
@@ -76,7 +78,7 @@ def tiny(tmp_path_factory):
 
 def figures_from_csv(csv, stopped_early):
     """The batch mode's figures of one run, from the definitions (docs/campaign.md) applied to its CSV."""
-    t, e = csv["time"], csv["e_norm"]
+    t, e = csv["time"].to_numpy(), csv["e_norm"].to_numpy()
 
     def first_below(level):
         hits = np.flatnonzero(e < level)
@@ -95,6 +97,36 @@ def same(a, b) -> bool:
     if none(a) or none(b):
         return none(a) and none(b)
     return a == b
+
+
+def read_csv(path) -> pd.DataFrame:
+    """A simulate CSV, every float read back exactly (shortest round-trip text; pyarrow parses with
+    fast_float, correctly rounded)."""
+    return pyarrow.csv.read_csv(path).to_pandas()
+
+
+def assert_each_row_reruns_alone(rows: pd.DataFrame, tmp_path):
+    """Every row equals its case run alone through `syncfmu simulate` with the command the report prints
+    (step policy included), bit for bit: the figures recomputed from the simulate CSV by their definitions."""
+    for row in rows.to_dict("records"):
+        out = tmp_path / f"case{row['id']}"
+        done = subprocess.run([str(SYNCFMU), *report.rerun_args(row), "--out", str(out), "--fmus", str(DIST)],
+                              capture_output=True, text=True)
+        assert done.returncode == 0, done.stderr
+        (csv_path,) = out.glob("*.csv")
+        csv = read_csv(csv_path)
+        if row["step_policy"] == "fixed":
+            stopped_early = len(csv) < round(row["duration"] / row["comm_step"]) + 1
+        else:  # variable steps end at the duration (tools/src/cosim/master.rs: run_with)
+            stopped_early = csv["time"].iloc[-1] < row["duration"] * (1 - 1e-12)
+        figures = figures_from_csv(csv, stopped_early=stopped_early)
+        for name, value in figures.items():
+            assert same(value, row[name]), (row["id"], name, value, row[name], report.rerun_command(row))
+        envelope = done.stdout.split("certified envelope: ")[1].split()[0]
+        expected = {True: "held", False: "exceeded", None: "not"}[row["envelope_held"]]
+        assert envelope == expected, (row["id"], done.stdout)
+        policy = done.stdout.split("step policy ")[1].split(":")[0]
+        assert policy == row["step_policy"], (row["id"], done.stdout)
 
 
 def test_tiny_campaign_rows_equal_simulate_case_by_case(tiny, tmp_path):
@@ -116,21 +148,47 @@ def test_tiny_campaign_rows_equal_simulate_case_by_case(tiny, tmp_path):
             assert abs(r - cell.radius) <= 1e-12 * cell.radius
     # Every outcome occurs: synchronized, diverged (the paper's gain at 20 ms), and neither.
     assert rows.synchronized.any() and rows.diverged.any()
+    assert_each_row_reruns_alone(rows, tmp_path)
 
-    for row in rows.to_dict("records"):
-        out = tmp_path / f"case{row['id']}"
-        done = subprocess.run([str(SYNCFMU), *report.rerun_args(row), "--out", str(out), "--fmus", str(DIST)],
-                              capture_output=True, text=True)
-        assert done.returncode == 0, done.stderr
-        (csv_path,) = out.glob("*.csv")
-        csv = np.genfromtxt(csv_path, delimiter=",", names=True)
-        n_steps = round(row["duration"] / row["comm_step"])
-        figures = figures_from_csv(csv, stopped_early=len(csv) < n_steps + 1)
-        for name, value in figures.items():
-            assert same(value, row[name]), (row["id"], name, value, row[name], report.rerun_command(row))
-        envelope = done.stdout.split("certified envelope: ")[1].split()[0]
-        expected = {True: "held", False: "exceeded", None: "not"}[row["envelope_held"]]
-        assert envelope == expected, (row["id"], done.stdout)
+
+# The step policies on a short S1 (1 s at h = 3 ms): R = 80 starts the error above the h*(c) table's
+# attractor scale (50), where adaptive steps as certified does, R = 2 below it, where adaptive is fixed.
+POLICIES = """
+name = "policies"
+scenario = "s1"
+duration = 1.0
+batch_size = 2
+[cases]
+per_cell = 2
+first_seed = 3
+[axes]
+gains = ["default", "paper"]
+step_policy = ["fixed", "certified", "adaptive"]
+comm_step = [0.003]
+radius = [2, 80]
+law = ["random"]
+"""
+
+
+def test_step_policies_through_the_campaign_equal_simulate_with_the_step_policy(tmp_path):
+    need_binaries()
+    campaign = spec.load(write_campaign(tmp_path, POLICIES))
+    counts = running.run(campaign, tmp_path / "dataset", workers=2, fmus_dir=DIST, syncfmu=SYNCFMU, progress=False)
+    assert counts["rows"] == campaign.n_cases == 2 * 3 * 2 * 2
+    rows = pd.read_parquet(tmp_path / "dataset")
+    assert sorted(rows.step_policy.unique()) == ["adaptive", "certified", "fixed"]
+    # The policy reached the master: the certified steps (h*(c) <= 2.4 ms) are shorter than 3 ms, so a
+    # certified run takes more steps than the fixed run of the same case; adaptive does where R > 50.
+    steps = rows.pivot_table(index=["gains", "radius", "seed"], columns="step_policy", values="steps")
+    assert (steps.certified > steps.fixed).all()
+    far = steps.xs(80.0, level="radius")
+    assert (far.adaptive > far.fixed).all()
+    assert_each_row_reruns_alone(rows, tmp_path)
+    # The report: a heat map per gain and policy, and each pair's P(sync) and median steps from the rows.
+    text = report.write(tmp_path / "dataset", tmp_path / "report").read_text()
+    for (g, policy), part in rows.groupby(["gains", "step_policy"]):
+        assert (f"<td>{g}</td><td>{policy}</td><td>{len(part)}</td><td>{part.synchronized.mean():.3f}</td>"
+                f"<td>{part.diverged.mean():.3f}</td><td>{part.steps.median():.0f}</td>") in text, (g, policy)
 
 
 def test_the_report_shows_p_sync_and_the_worst_cases_with_their_rerun_command(tiny, tmp_path):
@@ -256,7 +314,8 @@ def test_an_interrupted_campaign_resumes_where_it_stopped(tmp_path):
     (('gains = ["default", "paper"]', 'gains = ["default", "nonesuch"]'), 'field "axes.gains[1]" = \'nonesuch\''),
     (('name = "tiny"', 'name = "tiny"\nstep_policy = ["fixed"]'), 'field "step_policy": unknown'),
     (("per_cell = 3", "per_cell = 3\nseeds = 4"), 'field "cases.seeds": unknown'),
-    (('[axes]', '[axes]\nstep_policy = ["certified"]'), 'field "axes.step_policy[0]" = \'certified\' is not known'),
+    (('[axes]', '[axes]\nstep_policy = ["largest"]'), 'field "axes.step_policy[0]" = \'largest\' is not known'),
+    (('name = "tiny"', 'name = "tiny"\nengine = "julia"'), 'field "engine" = \'julia\': one of rust, fmpy'),
     (('scenario = "s1"', 'scenario = "s99"'), 'field "scenario" = \'s99\': no such scenario'),
     (("sample_period = 0.25", "sample_period = -1"), 'field "law.random.sample_period" = -1 must be'),
 ])
@@ -267,6 +326,23 @@ def test_bad_campaign_files_name_the_field(tmp_path, edit, field):
     with pytest.raises(spec.CampaignError) as e:
         spec.load(path)
     assert str(e.value).startswith(f"campaign {path}: ") and field in str(e.value), str(e.value)
+
+
+def test_a_step_policy_needs_every_gains_h_star_table_and_names_the_field(tmp_path):
+    """certified and adaptive step by the gain file's sampled_certificate; a gain without one is named."""
+    gain = json.loads((REPO / "tools" / "gains" / "default.json").read_text())
+    del gain["sampled_certificate"]
+    uncertified = tmp_path / "uncertified.json"
+    uncertified.write_text(json.dumps(gain))
+    text = TINY.replace('gains = ["default", "paper"]', f'gains = ["paper", "{uncertified}"]')
+    spec.load(write_campaign(tmp_path, text))  # the fixed policy needs no table
+    for policy in ("certified", "adaptive"):
+        path = write_campaign(tmp_path, text.replace("[axes]", f'[axes]\nstep_policy = ["fixed", "{policy}"]'))
+        with pytest.raises(spec.CampaignError) as e:
+            spec.load(path)
+        assert (f'field "axes.step_policy[1]" = \'{policy}\' needs the h*(c) table of every gain, and '
+                f'axes.gains[1] = \'{uncertified}\' has none: gain file {uncertified} has no field '
+                '"sampled_certificate"') in str(e.value), str(e.value)
 
 
 def test_the_command_line_names_the_file_and_field_and_exits_non_zero(tmp_path):

@@ -28,7 +28,7 @@ def rerun_args(row) -> list[str]:
             "--duration", repr(float(row["duration"])),
             "--master-ic", ",".join(repr(float(row[f"master_{c}0"])) for c in "xyz"),
             "--slave-ic", ",".join(repr(float(row[f"slave_{c}0"])) for c in "xyz"),
-            "--stop-above", repr(float(row["stop_above"]))]
+            "--stop-above", repr(float(row["stop_above"])), "--step-policy", str(row["step_policy"])]
     for name, value in json.loads(row["law"]).items():
         text = str(value).lower() if isinstance(value, bool) else repr(value)
         args += ["--law", f"{name}={text}"]
@@ -62,15 +62,21 @@ def write(dataset, out) -> pathlib.Path:
     frame, manifest = load(dataset)
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    groups = sorted(frame.groupby(["gains", "step_policy", "law_kind"]).groups)
+    # One heat map per gain, step policy and law: a row per (gain, policy), a column per law.
+    rows_of = sorted(frame.groupby(["gains", "step_policy"]).groups)
+    laws = sorted(frame.law_kind.unique())
     sections = []
 
-    fig, axes = plt.subplots(1, len(groups), figsize=(4.6 * len(groups), 3.8), squeeze=False)
-    for ax, (g, policy, law) in zip(axes[0], groups):
-        part = frame[(frame.gains == g) & (frame.step_policy == policy) & (frame.law_kind == law)]
-        table = part.pivot_table(index="comm_step", columns="radius", values="synchronized", aggfunc="mean")
-        im = _heatmap(ax, table, f"P(sync): gain {g}\n{policy} step, law {law}")
-    fig.colorbar(im, ax=axes[0].tolist(), shrink=0.8)
+    fig, axes = plt.subplots(len(rows_of), len(laws), figsize=(4.6 * len(laws), 3.8 * len(rows_of)), squeeze=False)
+    for (g, policy), ax_row in zip(rows_of, axes):
+        for law, ax in zip(laws, ax_row):
+            part = frame[(frame.gains == g) & (frame.step_policy == policy) & (frame.law_kind == law)]
+            if part.empty:
+                ax.set_axis_off()
+                continue
+            table = part.pivot_table(index="comm_step", columns="radius", values="synchronized", aggfunc="mean")
+            im = _heatmap(ax, table, f"P(sync): gain {g}\n{policy} step policy, law {law}")
+    fig.colorbar(im, ax=axes.ravel().tolist(), shrink=0.8)
     fig.savefig(out / "p_sync.png", dpi=110, bbox_inches="tight")
     plt.close(fig)
     sections.append("<h2>P(sync) over h and R</h2><p>Synchronized: the run did not diverge and its final e_norm "
@@ -82,7 +88,8 @@ def write(dataset, out) -> pathlib.Path:
         ax.hist(part.first_below_1e6, bins=30, histtype="step", label=f"{g}, {policy}")
     ax.set_xlabel("first time e_norm < 1e-6 (s)")
     ax.set_ylabel("cases")
-    ax.legend(fontsize=8)
+    if not synced.empty:
+        ax.legend(fontsize=8)
     fig.savefig(out / "sync_times.png", dpi=110, bbox_inches="tight")
     plt.close(fig)
     quantiles = synced.groupby(["gains", "step_policy"]).first_below_1e6.quantile([0.5, 0.9, 1.0]).unstack()
@@ -109,17 +116,20 @@ def write(dataset, out) -> pathlib.Path:
 
     summary = frame.groupby(["gains", "step_policy"]).agg(cases=("id", "size"), synchronized=("synchronized", "mean"),
                                                            diverged=("diverged", "mean"),
+                                                           steps=("steps", "median"),
                                                            wall_s=("wall_time_s", "sum"))
     rows = "".join(f"<tr><td>{html.escape(g)}</td><td>{p}</td><td>{int(s.cases)}</td><td>{s.synchronized:.3f}</td>"
-                   f"<td>{s.diverged:.3f}</td><td>{s.wall_s:.1f}</td></tr>" for (g, p), s in summary.iterrows())
+                   f"<td>{s.diverged:.3f}</td><td>{s.steps:.0f}</td><td>{s.wall_s:.1f}</td></tr>"
+                   for (g, p), s in summary.iterrows())
     page = out / "report.html"
     page.write_text(f"""<!doctype html><html><head><meta charset="utf-8"><title>Campaign {html.escape(manifest['name'])}</title>
 <style>body{{font-family:sans-serif;max-width:1400px;margin:1em auto}} td,th{{padding:2px 8px;text-align:left}}
 code{{font-size:11px}} img{{max-width:100%}}</style></head><body>
 <h1>Campaign {html.escape(manifest['name'])}</h1>
-<p>{len(frame)} cases of scenario {html.escape(manifest['campaign']['scenario'])} (fingerprint {manifest['fingerprint']}); dataset
+<p>{len(frame)} cases of scenario {html.escape(manifest['campaign']['scenario'])} through the
+{html.escape(manifest['campaign'].get('engine', 'rust'))} master (fingerprint {manifest['fingerprint']}); dataset
 <code>{html.escape(str(pathlib.Path(dataset).resolve()))}</code>.</p>
-<table><tr><th>gain</th><th>policy</th><th>cases</th><th>P(sync)</th><th>P(diverged)</th><th>run time (s, summed)</th></tr>{rows}</table>
+<table><tr><th>gain</th><th>policy</th><th>cases</th><th>P(sync)</th><th>P(diverged)</th><th>steps (median)</th><th>run time (s, summed)</th></tr>{rows}</table>
 {''.join(sections)}</body></html>
 """)
     return page

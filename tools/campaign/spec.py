@@ -20,8 +20,12 @@ GAINS = ROOT / "tools" / "gains"
 
 # The axes a campaign may name, in the order cells are enumerated.
 AXES = ("gains", "step_policy", "law", "comm_step", "radius")
-# Step policies the batch mode knows today (the certified policy comes with the masters' step policy).
-STEP_POLICIES = ("fixed",)
+# The masters' step policies (tools/src/cosim/step_policy.rs, tests/step_policy.py); all but fixed need the
+# gain file's h*(c) table, its "sampled_certificate" (`cargo syncfmu certify-sampled`).
+STEP_POLICIES = ("fixed", "certified", "adaptive")
+# Which master runs a batch's cases: the Rust master in `syncfmu batch`, or the fmpy master of
+# tests/cosim.py in the worker (docs/campaign.md).
+ENGINES = ("rust", "fmpy")
 # Switching laws a case can draw: the base scenario's own, uniform random alpha held over a sample period
 # (seeded by the case's seed), or a constant alpha drawn uniformly in [0, 1].
 LAW_KINDS = ("scenario", "random", "constant")
@@ -31,7 +35,7 @@ RANDOM_LAW_DEFAULTS = {"sample_period": 0.1, "random_low": 0.0, "random_high": 1
 # How the slave's initial state lies around the master's: on the sphere of radius R, or uniform in the ball.
 IC_DISTRIBUTIONS = ("sphere", "ball")
 TOP_LEVEL = {"name", "description", "scenario", "duration", "batch_size", "stop_above", "initial_state", "cases",
-             "axes", "law"}
+             "axes", "law", "engine"}
 
 
 class CampaignError(ValueError):
@@ -79,6 +83,7 @@ class Campaign:
     first_seed: int
     axes: dict
     random_law: dict
+    engine: str = "rust"
 
     def cells(self) -> list[Cell]:
         values = [self.axes[a] for a in AXES]
@@ -126,7 +131,7 @@ class Campaign:
         return {"scenario": self.scenario, "scenario_data": self.scenario_data, "duration": self.duration,
                 "batch_size": self.batch_size, "stop_above": self.stop_above, "initial_state": self.initial_state,
                 "per_cell": self.per_cell, "first_seed": self.first_seed, "axes": self.axes,
-                "random_law": self.random_law}
+                "random_law": self.random_law, "engine": self.engine}
 
     def fingerprint(self) -> str:
         return hashlib.sha256(json.dumps(self.identity(), sort_keys=True).encode()).hexdigest()[:16]
@@ -189,8 +194,21 @@ def _names(where: str, spec, known: tuple | None) -> list[str]:
     return list(spec)
 
 
-def _gain_known(name: str) -> bool:
-    return pathlib.Path(name).is_file() or (GAINS / f"{name}.json").is_file()
+def gain_path(name: str) -> pathlib.Path:
+    """A gain by name (tools/gains/) or path, looked up as the batch mode does."""
+    path = pathlib.Path(name)
+    return path if path.exists() else GAINS / f"{name}.json"
+
+
+def has_step_table(gain: pathlib.Path) -> bool:
+    """The gain file has an h*(c) table with a certified level (what the certified and adaptive policies
+    step by)."""
+    try:
+        table = json.loads(gain.read_text()).get("sampled_certificate")
+    except (OSError, ValueError):
+        return False
+    levels = table.get("levels", []) if isinstance(table, dict) else []
+    return any(lv.get("h_star_s") is not None and lv.get("certificate") is not None for lv in levels)
 
 
 def load(path) -> Campaign:
@@ -259,8 +277,20 @@ def _parse(path: pathlib.Path, data: dict) -> Campaign:
         "radius": _values("axes.radius", given.get("radius", [10.0]), True),
     }
     for i, g in enumerate(axes["gains"]):
-        if not _gain_known(g):
+        if not gain_path(g).is_file():
             raise CampaignError(f"field \"axes.gains[{i}]\" = {g!r}: no gain file {GAINS / (g + '.json')} nor {g}")
+    for j, policy in enumerate(axes["step_policy"]):
+        if policy == "fixed":
+            continue
+        for i, g in enumerate(axes["gains"]):
+            if not has_step_table(gain_path(g)):
+                raise CampaignError(f"field \"axes.step_policy[{j}]\" = {policy!r} needs the h*(c) table of every "
+                                    f"gain, and axes.gains[{i}] = {g!r} has none: gain file {gain_path(g)} has no "
+                                    "field \"sampled_certificate\" with a certified level (run `cargo syncfmu "
+                                    f"certify-sampled {gain_path(g)}`)")
+    engine = data.get("engine", "rust")
+    if engine not in ENGINES:
+        raise CampaignError(f"field \"engine\" = {engine!r}: one of {', '.join(ENGINES)}")
 
     law = data.get("law", {})
     if not isinstance(law, dict) or set(law) - {"random"}:
@@ -279,4 +309,4 @@ def _parse(path: pathlib.Path, data: dict) -> Campaign:
                     duration=float(data["duration"]) if "duration" in data else None, batch_size=batch_size,
                     stop_above=float(data["stop_above"]) if "stop_above" in data else None,
                     initial_state=initial_state, per_cell=per_cell, first_seed=first_seed, axes=axes,
-                    random_law=random_law)
+                    random_law=random_law, engine=engine)
