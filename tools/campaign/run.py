@@ -74,8 +74,12 @@ def write_part(campaign: Campaign, dataset: pathlib.Path, batch, data: bytes) ->
              .append_column("law_kind", pa.array([cell.law] * n, pa.string()))
              .append_column("radius", pa.array([cell.radius] * n, pa.float64())))
     tmp = dataset / f".part-{batch.key}.parquet.tmp"
-    pq.write_table(table, tmp)
-    os.replace(tmp, part_path(dataset, batch))
+    try:
+        pq.write_table(table, tmp)
+        os.replace(tmp, part_path(dataset, batch))
+    except BaseException:  # Ctrl-C while writing, too: no half-written file stays behind
+        tmp.unlink(missing_ok=True)
+        raise
     return n
 
 
