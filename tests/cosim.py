@@ -59,7 +59,9 @@ def all_scenarios() -> list[str]:
 
 
 def load_gains(name: str) -> dict:
-    return json.loads((GAINS / f"{name}.json").read_text())
+    """A gain file by name (tools/gains/) or path, looked up as the Rust master does."""
+    path = pathlib.Path(name)
+    return json.loads((path if path.exists() else GAINS / f"{name}.json").read_text())
 
 
 class _Port:
@@ -105,13 +107,17 @@ def _start(fmus: dict | None, scenario: dict, k, stop: float, interface: str):
 
 
 def run(fmus: dict | None, scenario: dict, gains=None, comm_step: float | None = None,
-        duration: float | None = None, interface: str = "cs", step_policy: str | None = None, **integrator):
+        duration: float | None = None, interface: str = "cs", step_policy: str | None = None,
+        stop_above: float | None = None, stopped: dict | None = None, **integrator):
     """Co-simulates a scenario; `fmus` maps model identifiers to conftest.Unzipped (None: the scenario's own,
     from an SSP archive). `gains`: a gain file's
     name ("paper", "default"), a K triple, or None for the scenario's own. A run whose step fails (a
     diverging loop makes the slave's state overflow: fmi2Discard) ends there: the rows up to it are returned.
     `interface="me"`: the continuous master (run_continuous), `integrator` its rtol and atol. `step_policy`
-    (step_policy.py): "fixed", "certified" or "adaptive"; default the scenario's, else fixed."""
+    (step_policy.py): "fixed", "certified" or "adaptive"; default the scenario's, else fixed. `stop_above`:
+    the run stops once e_norm passes it (or is NaN), where the Rust master's `--stop-above` stops it; then,
+    and when a step fails, `stopped` (if given) gets why: {"diverged": (t, e_norm)} or
+    {"failed": (instance name, t, the error)}."""
     if interface == "me":
         return run_continuous(fmus, scenario, gains, comm_step, duration, **integrator)
     h = comm_step or scenario["comm_step"]
@@ -158,13 +164,19 @@ def run(fmus: dict | None, scenario: dict, gains=None, comm_step: float | None =
             break
         # Variable steps accumulate t += h_k; the last one ends at the duration.
         step = h if fixed else min(rule.step(y[3:6], y[6]), stop - t)
+        if stop_above is not None and (y[6] != y[6] or y[6] > stop_above):
+            if stopped is not None:
+                stopped["diverged"] = (t, y[6])
+            break
         _set_real(slave_u, y[:3])
         _set_real(master_alpha, [alpha])
         _set_real(slave_alpha, [alpha])
         try:
             for fmu in everyone:
                 fmu.fmu.fmi2DoStep(fmu.fmu.component, t, step, 1)
-        except FMICallException:
+        except FMICallException as e:
+            if stopped is not None:
+                stopped["failed"] = (fmu.fmu.instanceName, t, e)
             break
         t += step
         i += 1

@@ -328,6 +328,51 @@ def test_bad_campaign_files_name_the_field(tmp_path, edit, field):
     assert str(e.value).startswith(f"campaign {path}: ") and field in str(e.value), str(e.value)
 
 
+# Both engines on a small campaign: both gains and step policies, S1 for 6 s from R = 3 (certified steps
+# are many and the fmpy master is ~30x slower per step than the Rust one), synchronized and diverged runs.
+ENGINES = """
+name = "engines"
+scenario = "s1"
+duration = 6.0
+batch_size = 4
+[cases]
+per_cell = 2
+first_seed = 5
+[axes]
+gains = ["default", "paper"]
+step_policy = ["fixed", "certified"]
+comm_step = [0.002, 0.02]
+radius = [3]
+law = ["random", "constant"]
+"""
+
+
+def test_the_fmpy_engine_gives_the_rust_engines_rows(tmp_path):
+    """The fmpy master (tests/cosim.py, run in the workers) and the Rust master (syncfmu batch) agree bit for
+    bit, so every column of every row is equal but the case's wall time, which is each master's own."""
+    need_binaries()
+    rows = {}
+    for engine in ("rust", "fmpy"):
+        campaign = spec.load(write_campaign(tmp_path, ENGINES.replace('scenario = "s1"',
+                                                                      f'scenario = "s1"\nengine = "{engine}"')))
+        assert campaign.engine == engine
+        dataset = tmp_path / engine
+        counts = running.run(campaign, dataset, workers=2, fmus_dir=DIST, syncfmu=SYNCFMU, progress=False)
+        assert counts["rows"] == campaign.n_cases == 32
+        assert json.loads((dataset / running.MANIFEST).read_text())["campaign"]["engine"] == engine
+        rows[engine] = pd.read_parquet(dataset).sort_values("id").reset_index(drop=True)
+    rust, fmpy = rows["rust"], rows["fmpy"]
+    assert list(rust.columns) == list(fmpy.columns)
+    assert rust.synchronized.any() and rust.diverged.any() and rust.stopped.notna().any()
+    assert (rust.step_policy == "certified").any()
+    for column in rust.columns:
+        if column == "wall_time_s":
+            continue
+        for i, (a, b) in enumerate(zip(rust[column], fmpy[column])):
+            assert same(a, b), (column, int(rust.id[i]), a, b)
+    assert (rust.wall_time_s != fmpy.wall_time_s).any()
+
+
 def test_a_step_policy_needs_every_gains_h_star_table_and_names_the_field(tmp_path):
     """certified and adaptive step by the gain file's sampled_certificate; a gain without one is named."""
     gain = json.loads((REPO / "tools" / "gains" / "default.json").read_text())

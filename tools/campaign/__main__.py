@@ -26,6 +26,8 @@ def main(argv=None) -> int:
                            "(a shared path); nothing is sent")
     execution.add_argument("--syncfmu", default=str(running.DEFAULT_SYNCFMU),
                            help="the syncfmu binary, a path valid on every worker (default: target/release/syncfmu)")
+    r.add_argument("--engine", choices=spec.ENGINES, help="the master that runs the cases: rust (syncfmu batch) "
+                   "or fmpy (tests/cosim.py in the worker); default: the campaign file's engine, else rust")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     p = commands.add_parser("report", help="write an HTML report (and PNGs) of a dataset")
     p.add_argument("dataset", type=pathlib.Path)
@@ -41,6 +43,8 @@ def main(argv=None) -> int:
     try:
         if args.command == "run":
             campaign = spec.load(args.file)
+            if args.engine:
+                campaign.engine = args.engine
             out = args.out or pathlib.Path("out/campaigns") / campaign.name
             counts = running.run(campaign, out, scheduler=args.scheduler, workers=args.workers, fmus_dir=args.fmus,
                                  fmus_on_workers=args.fmus_on_workers, syncfmu=args.syncfmu,

@@ -1,19 +1,29 @@
-"""What a Dask task runs: one batch of cases through `syncfmu batch`, in a private folder on the worker; the
-rows come back to the client as the bytes of a Parquet file.
+"""What a Dask task runs: one batch of cases in a private folder on the worker; the rows come back to the
+client as the bytes of a Parquet file written by `syncfmu batch`.
+
+Two engines (docs/campaign.md): "rust" runs the cases in the Rust master inside `syncfmu batch`; "fmpy" runs
+them in the worker through the fmpy master of tests/cosim.py (the cases as `syncfmu batch --plan` resolves
+them), and `syncfmu batch` then computes each row from the recorded communication points, so both engines'
+rows have one schema and one definition of every figure.
 
 The FMUs reach the workers in one of two ways (docs/campaign.md): their bytes travel with the campaign
 (scattered once to every worker, unpacked once per worker into a folder named by their hash), or every
 worker reads them from a path it shares with the client. The `syncfmu` binary is a path valid on every
 worker (the same checkout built on each machine, or a shared file system)."""
 
+import decimal
 import hashlib
 import json
 import os
 import pathlib
 import subprocess
+import sys
 import tempfile
+import time
 
 FMU_NAMES = ("UnifiedChaoticSystem", "SyncController", "SwitchingLaw")
+# The fmpy master and its modules (cosim.py, fmus.py, step_policy.py).
+FMPY_MASTER = pathlib.Path(__file__).resolve().parents[2] / "tests"
 
 
 def read_fmus(folder: pathlib.Path) -> dict[str, bytes]:
@@ -49,16 +59,107 @@ def unpack_fmus(fmus: dict[str, bytes]) -> pathlib.Path:
     return folder
 
 
-def run_batch(cases: list[dict], syncfmu: str, fmus=None, fmus_dir: str | None = None) -> bytes:
-    """Runs the cases in one `syncfmu batch` process; returns the Parquet file's bytes. `fmus`: the FMUs'
+def _batch(syncfmu: str, cases: list[dict], folder: pathlib.Path, tmp: pathlib.Path, *options: str) -> None:
+    case_file = tmp / "cases.json"
+    case_file.write_text(json.dumps({"cases": cases}))
+    done = subprocess.run([syncfmu, "batch", str(case_file), "--fmus", str(folder), *options],
+                          capture_output=True, text=True)
+    if done.returncode != 0:
+        raise RuntimeError(f"syncfmu batch failed (exit {done.returncode}): {done.stderr.strip()}")
+
+
+def run_batch(cases: list[dict], syncfmu: str, fmus=None, fmus_dir: str | None = None,
+              engine: str = "rust") -> bytes:
+    """Runs the cases through the engine's master; returns the Parquet file's bytes. `fmus`: the FMUs'
     bytes (by model identifier), or `fmus_dir`: a folder of FMUs on this worker."""
     folder = unpack_fmus(fmus) if fmus is not None else pathlib.Path(fmus_dir)
     with tempfile.TemporaryDirectory(prefix="syncfmu-batch-") as tmp:
-        case_file = pathlib.Path(tmp) / "cases.json"
-        case_file.write_text(json.dumps({"cases": cases}))
-        out = pathlib.Path(tmp) / "rows.parquet"
-        done = subprocess.run([syncfmu, "batch", str(case_file), "--out", str(out), "--fmus", str(folder)],
-                              capture_output=True, text=True)
-        if done.returncode != 0:
-            raise RuntimeError(f"syncfmu batch failed (exit {done.returncode}): {done.stderr.strip()}")
+        tmp = pathlib.Path(tmp)
+        out = tmp / "rows.parquet"
+        if engine == "fmpy":
+            cases = _run_in_fmpy(cases, syncfmu, folder, tmp)
+        elif engine != "rust":
+            raise ValueError(f"engine = {engine!r}: rust or fmpy")
+        _batch(syncfmu, cases, folder, tmp, "--out", str(out))
         return out.read_bytes()
+
+
+# --- The fmpy engine ---------------------------------------------------------------------------------------
+
+class _Extracted:
+    """An FMU extracted once per worker, as tests/cosim.py takes it: its folder, description and value
+    references by name."""
+
+    def __init__(self, path: pathlib.Path, directory: pathlib.Path):
+        from fmpy import extract, read_model_description
+        self.directory = extract(str(path), unzipdir=str(directory))
+        self.description = read_model_description(self.directory)
+        self.vr = {v.name: v.valueReference for v in self.description.modelVariables}
+
+
+_extracted: dict[str, dict] = {}
+
+
+def _fmpy_fmus(folder: pathlib.Path) -> dict:
+    key = str(folder.resolve())
+    if key not in _extracted:
+        unzipped = pathlib.Path(tempfile.mkdtemp(prefix="syncfmu-fmpy-"))
+        _extracted[key] = {n: _Extracted(folder / f"{n}.fmu", unzipped / n) for n in FMU_NAMES}
+    return _extracted[key]
+
+
+def _rust_display(x: float) -> str:
+    """f64 as Rust's `{}` writes it: shortest round-trip digits, never an exponent ("1", "0.0005")."""
+    text = format(decimal.Decimal(repr(x)), "f")
+    return text.rstrip("0").rstrip(".") if "." in text else text
+
+
+def _rust_exp3(x: float) -> str:
+    """f64 as Rust's `{:.3e}` writes it ("1.234e4", "NaN")."""
+    if x != x:
+        return "NaN"
+    if x in (float("inf"), float("-inf")):
+        return "inf" if x > 0 else "-inf"
+    mantissa, exponent = f"{x:.3e}".split("e")
+    return f"{mantissa}e{int(exponent)}"
+
+
+def _stopped_text(stopped: dict) -> str | None:
+    """Why the run stopped early, in the Rust master's words (tools/src/cosim/master.rs: run_with); a failed
+    step names the error as fmpy reports it."""
+    if "diverged" in stopped:
+        t, e_norm = stopped["diverged"]
+        return f"e_norm = {_rust_exp3(e_norm)} at t = {_rust_display(t)}: diverged"
+    if "failed" in stopped:
+        name, t, error = stopped["failed"]
+        return f"{name}: fmi2DoStep at t = {_rust_display(t)} failed: {error}"
+    return None
+
+
+def _run_in_fmpy(cases: list[dict], syncfmu: str, folder: pathlib.Path, tmp: pathlib.Path) -> list[dict]:
+    """Runs each case through tests/cosim.py's master as `syncfmu batch --plan` resolves it (every value the
+    Rust master would use: states, law table, duration, step policy, divergence limit), and returns the
+    cases with their recorded runs (`recorded`: the points, why the run stopped, its wall time)."""
+    if str(FMPY_MASTER) not in sys.path:
+        sys.path.insert(0, str(FMPY_MASTER))
+    import cosim
+    import numpy as np
+
+    plan_file = tmp / "plan.json"
+    _batch(syncfmu, cases, folder, tmp, "--plan", str(plan_file))
+    planned = json.loads(plan_file.read_text())["cases"]
+    fmus = _fmpy_fmus(folder)
+    recorded = []
+    for case, plan in zip(cases, planned):
+        scenario = cosim.load_scenario(plan["scenario"])
+        scenario.update(master_ic=plan["master_ic"], slave_ic=plan["slave_ic"], law=plan["law"])
+        stopped = {}
+        started = time.perf_counter()
+        points = cosim.run(fmus, scenario, plan["gains"], plan["comm_step"], plan["duration"],
+                           step_policy=plan["step_policy"], stop_above=plan["stop_above"], stopped=stopped)
+        wall = time.perf_counter() - started
+        path = tmp / f"case{plan['id']}.f64"
+        np.ascontiguousarray(points).view(np.float64).astype("<f8").tofile(path)
+        recorded.append({**case, "recorded": {"points": str(path), "stopped": _stopped_text(stopped),
+                                              "wall_time_s": wall}})
+    return recorded

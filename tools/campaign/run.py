@@ -152,7 +152,8 @@ def run(campaign: Campaign, dataset, scheduler: str | None = None, workers: int 
             futures = {}
             for b in todo:
                 f = client.submit(engine.run_batch, campaign.cases(b), str(syncfmu), fmus=shipped,
-                                  fmus_dir=fmus_on_workers, key=f"syncfmu-batch-{fingerprint}-{b.key}", retries=1)
+                                  fmus_dir=fmus_on_workers, engine=campaign.engine,
+                                  key=f"syncfmu-batch-{fingerprint}-{b.key}", retries=1)
                 futures[f] = b
             bar = Progress(len(batches), result["already_done"], campaign.batch_size) if progress else None
             for future in as_completed(futures):
