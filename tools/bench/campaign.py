@@ -1,13 +1,19 @@
-"""Campaign throughput (docs/campaign.md), side by side in one run:
-- the Rust master's cost of one S1 run (30 s, h = 1 ms, default gain) through `syncfmu simulate`, which
-  times the run itself (FMU loading excluded): the peer, and `cores / that` the ideal rate;
-- the same case N times in one `syncfmu batch` process (one core): cases per second;
-- a campaign of S1 cases through Dask on a LocalCluster of one worker per core (cluster start excluded,
-  the dataset written): cases per second, against the ideal rate;
+"""Campaign throughput (docs/campaign.md), side by side in one run, in rounds (each round measures every
+subject once, so a change of the machine's load falls on all of them alike):
+- the peer: the Rust master's cost of one S1 run (30 s, h = 1 ms, default gain) through `syncfmu simulate`,
+  which times the run itself (FMU loading excluded); `cores / that` is the ideal rate of a campaign;
+- the same case 40 times in one `syncfmu batch` process (one core): cases per second;
+- two such processes at once, without Dask (what two cores give two batch processes under this load);
+- a campaign of 200 such cases through Dask on a LocalCluster of one worker per core (cluster start
+  excluded, the dataset written), in batches of 25 and of 100: cases per second, against the ideal rate
+  and against the two processes;
 - the overhead per Dask task: a campaign of one-step cases, one case per batch, against the same batch
-  run by a plain subprocess call.
-Several repetitions; min and median. Run: tools/bench/campaign.sh"""
+  run by a plain subprocess call;
+- the fmpy engine: 8 S1 cases through tests/cosim.py's master on the same cluster.
+The 1-minute load average is recorded next to every figure (the machine is shared). Min and median over
+the rounds. Run: tools/bench/campaign.sh"""
 
+import json
 import os
 import pathlib
 import re
@@ -24,13 +30,17 @@ from campaign import run as running  # noqa: E402
 
 SYNCFMU = ROOT / "target" / "release" / "syncfmu"
 DIST = ROOT / "dist"
-REPEAT = 3
+ROUNDS = int(os.environ.get("ROUNDS", "5"))
+BATCH = 40  # cases in one batch process
+CAMPAIGN = 200  # cases of the Dask campaign, in batches of 25
+TINY = 40  # one-step tasks
 
 
-def campaign_file(tmp, name, per_cell, batch_size, duration=None, comm_step=0.001):
+def campaign_file(tmp, name, per_cell, batch_size, duration=None, comm_step=0.001, engine_name="rust"):
     text = f"""name = "{name}"
 scenario = "s1"
 batch_size = {batch_size}
+engine = "{engine_name}"
 {f"duration = {duration}" if duration else ""}
 [cases]
 per_cell = {per_cell}
@@ -44,72 +54,115 @@ radius = [10]
     return spec.load(path)
 
 
-def stats(xs):
-    return f"min {min(xs):.3g}, median {statistics.median(xs):.3g}"
+def load() -> float:
+    return os.getloadavg()[0]
+
+
+def stats(xs, unit="", scale=1.0):
+    return f"min {min(xs) * scale:.3g}{unit}, median {statistics.median(xs) * scale:.3g}{unit}"
 
 
 def main():
     from distributed import Client
     cores = os.cpu_count()
-    tmp = tempfile.mkdtemp()
-    # The peer: one run's own time in the Rust master.
-    per_run = []
-    for _ in range(15):
-        text = subprocess.run([str(SYNCFMU), "simulate", "s1", "--gains", "default", "--out", tmp, "--fmus", str(DIST)],
-                              check=True, capture_output=True, text=True).stdout
-        per_run.append(float(re.search(r"steps in ([0-9.]+) ms", text).group(1)) / 1e3)
-    t_run = statistics.median(per_run)
-    print(f"S1 through syncfmu simulate: {stats([x * 1e3 for x in per_run])} ms; ideal on {cores} cores: "
-          f"{cores / t_run:.1f} cases/s")
+    tmp = pathlib.Path(tempfile.mkdtemp())
+    figures = {k: [] for k in ("run", "batch", "pair", "dask", "dask100", "plain", "task", "fmpy")}
+    loads = {k: [] for k in figures}
 
-    # One batch process, one core.
-    c = campaign_file(tmp, "one", 40, 40)
-    rates = []
-    for _ in range(REPEAT):
-        t0 = time.perf_counter()
-        engine.run_batch(c.cases(c.batches()[0]), str(SYNCFMU), fmus_dir=str(DIST))
-        rates.append(40 / (time.perf_counter() - t0))
-    print(f"40 S1 cases in one syncfmu batch process (1 core): {stats(rates)} cases/s "
-          f"(the master alone: {1 / t_run:.1f})")
+    def timed(key, seconds_or_rate, at):
+        figures[key].append(seconds_or_rate)
+        loads[key].append(at)
 
-    # Dask, one worker per core, the cluster started beforehand.
+    one = campaign_file(tmp, "one", BATCH, BATCH)
+    one_cases = one.cases(one.batches()[0])
     cluster = running.local_cluster(cores)
     try:
         with Client(cluster) as client:
             client.wait_for_workers(cores)
-        rates = []
-        for i in range(REPEAT):
-            c = campaign_file(tmp, f"dask{i}", 200, 25)
-            t0 = time.perf_counter()
-            running.run(c, pathlib.Path(tmp) / f"dask{i}", scheduler=cluster.scheduler_address, fmus_dir=DIST,
-                        syncfmu=SYNCFMU, progress=False)
-            rates.append(200 / (time.perf_counter() - t0))
-        print(f"200 S1 cases, 8 batches of 25, on a LocalCluster of {cores} workers: {stats(rates)} cases/s, "
-              f"{statistics.median(rates) / (cores / t_run):.2f} of the ideal")
+        for r in range(ROUNDS):
+            # The peer: one run's own time in the Rust master (the median of 5 runs a round).
+            at, runs = load(), []
+            for _ in range(5):
+                text = subprocess.run([str(SYNCFMU), "simulate", "s1", "--gains", "default", "--out", str(tmp),
+                                       "--fmus", str(DIST)], check=True, capture_output=True, text=True).stdout
+                runs.append(float(re.search(r"steps in ([0-9.]+) ms", text).group(1)) / 1e3)
+            timed("run", statistics.median(runs), at)
 
-        # Overhead per task: one-step cases, one per batch, against the same batch by a plain call.
-        n = 40
-        plain = []
-        c = campaign_file(tmp, "tiny", n, 1, duration=0.001)
-        for b in c.batches()[:10]:
-            t0 = time.perf_counter()
-            engine.run_batch(c.cases(b), str(SYNCFMU), fmus_dir=str(DIST))
-            plain.append(time.perf_counter() - t0)
-        per_task = []
-        for i in range(REPEAT):
-            c = campaign_file(tmp, f"tiny{i}", n, 1, duration=0.001)
-            t0 = time.perf_counter()
-            running.run(c, pathlib.Path(tmp) / f"tiny{i}", scheduler=cluster.scheduler_address, fmus_dir=DIST,
-                        syncfmu=SYNCFMU, progress=False)
-            per_task.append((time.perf_counter() - t0) * cores / n)
-        p = statistics.median(plain)
-        print(f"a one-step batch by a plain call (process start, FMUs unpacked and loaded, Parquet): "
-              f"{stats([x * 1e3 for x in plain])} ms")
-        print(f"the same as Dask tasks ({n} tasks on {cores} workers, worker time per task): "
-              f"{stats([x * 1e3 for x in per_task])} ms, so Dask adds {(statistics.median(per_task) - p) * 1e3:.1f} ms "
-              "per task")
+            at, t0 = load(), time.perf_counter()
+            engine.run_batch(one_cases, str(SYNCFMU), fmus_dir=str(DIST))
+            timed("batch", BATCH / (time.perf_counter() - t0), at)
+
+            # Two batch processes at once, no Dask.
+            at, t0 = load(), time.perf_counter()
+            cases = tmp / "pair.json"
+            cases.write_text(json.dumps({"cases": one_cases}))
+            pair = [subprocess.Popen([str(SYNCFMU), "batch", str(cases), "--out", str(tmp / f"pair{i}.parquet"),
+                                      "--fmus", str(DIST)], stdout=subprocess.DEVNULL) for i in range(cores)]
+            for p in pair:
+                p.wait()
+            timed("pair", cores * BATCH / (time.perf_counter() - t0), at)
+
+            c = campaign_file(tmp, f"dask{r}", CAMPAIGN, 25)
+            at, t0 = load(), time.perf_counter()
+            running.run(c, tmp / f"dask{r}", scheduler=cluster.scheduler_address, fmus_dir=DIST, syncfmu=SYNCFMU,
+                        progress=False)
+            timed("dask", CAMPAIGN / (time.perf_counter() - t0), at)
+            c = campaign_file(tmp, f"dask100-{r}", CAMPAIGN, 100)
+            at, t0 = load(), time.perf_counter()
+            running.run(c, tmp / f"dask100-{r}", scheduler=cluster.scheduler_address, fmus_dir=DIST, syncfmu=SYNCFMU,
+                        progress=False)
+            timed("dask100", CAMPAIGN / (time.perf_counter() - t0), at)
+
+            # Overhead per task: one-step cases, one per batch, by a plain call and as Dask tasks.
+            c = campaign_file(tmp, f"tiny{r}", TINY, 1, duration=0.001)
+            at, plain = load(), []
+            for b in c.batches()[:10]:
+                t0 = time.perf_counter()
+                engine.run_batch(c.cases(b), str(SYNCFMU), fmus_dir=str(DIST))
+                plain.append(time.perf_counter() - t0)
+            timed("plain", statistics.median(plain), at)
+            at, t0 = load(), time.perf_counter()
+            running.run(c, tmp / f"tiny{r}", scheduler=cluster.scheduler_address, fmus_dir=DIST, syncfmu=SYNCFMU,
+                        progress=False)
+            timed("task", (time.perf_counter() - t0) * cores / TINY, at)
+
+            c = campaign_file(tmp, f"fmpy{r}", 8, 4, engine_name="fmpy")
+            at, t0 = load(), time.perf_counter()
+            running.run(c, tmp / f"fmpy{r}", scheduler=cluster.scheduler_address, fmus_dir=DIST, syncfmu=SYNCFMU,
+                        progress=False)
+            timed("fmpy", 8 / (time.perf_counter() - t0), at)
+            print(f"round {r + 1}: S1 {figures['run'][-1] * 1e3:.1f} ms, batch {figures['batch'][-1]:.1f}/s, "
+                  f"{cores} batches at once {figures['pair'][-1]:.1f}/s, Dask {figures['dask'][-1]:.1f}/s "
+                  f"(batches of 100: {figures['dask100'][-1]:.1f}/s), "
+                  f"plain call {figures['plain'][-1] * 1e3:.0f} ms, task {figures['task'][-1] * 1e3:.0f} ms, "
+                  f"fmpy engine {figures['fmpy'][-1]:.2f}/s; load {loads['run'][-1]:.1f}..{loads['fmpy'][-1]:.1f}",
+                  flush=True)
     finally:
         cluster.close()
+
+    def load_range(key):
+        return f"load {min(loads[key]):.1f} to {max(loads[key]):.1f}"
+
+    # Ratios within each round, against that round's peer.
+    ideal = [cores / t for t in figures["run"]]
+    print(f"\n{ROUNDS} rounds on {cores} cores")
+    print(f"S1 through syncfmu simulate (the run's own time): {stats(figures['run'], ' ms', 1e3)}; "
+          f"ideal campaign rate {cores} / that: {stats(ideal, '/s')} ({load_range('run')})")
+    print(f"{BATCH} S1 cases in one syncfmu batch process: {stats(figures['batch'], '/s')}; x the run's own time: "
+          f"{stats([b * t for b, t in zip(figures['batch'], figures['run'])])} ({load_range('batch')})")
+    print(f"{cores} batch processes at once: {stats(figures['pair'], '/s')}; of the ideal: "
+          f"{stats([p / i for p, i in zip(figures['pair'], ideal)])} ({load_range('pair')})")
+    print(f"Dask, {CAMPAIGN} cases in batches of 25 on {cores} workers: {stats(figures['dask'], '/s')}; of the ideal: "
+          f"{stats([d / i for d, i in zip(figures['dask'], ideal)])}; of {cores} processes at once: "
+          f"{stats([d / p for d, p in zip(figures['dask'], figures['pair'])])} ({load_range('dask')})")
+    print(f"Dask, the same in batches of 100: {stats(figures['dask100'], '/s')}; of the ideal: "
+          f"{stats([d / i for d, i in zip(figures['dask100'], ideal)])}; of {cores} processes at once: "
+          f"{stats([d / p for d, p in zip(figures['dask100'], figures['pair'])])} ({load_range('dask100')})")
+    print(f"one-step batch by a plain call: {stats(figures['plain'], ' ms', 1e3)} ({load_range('plain')}); as a Dask "
+          f"task (worker time per task): {stats(figures['task'], ' ms', 1e3)} ({load_range('task')}); Dask adds "
+          f"{stats([t - p for t, p in zip(figures['task'], figures['plain'])], ' ms', 1e3)}")
+    print(f"fmpy engine, 8 S1 cases on {cores} workers: {stats(figures['fmpy'], '/s')}; of the Rust engine's Dask "
+          f"rate: {stats([f / d for f, d in zip(figures['fmpy'], figures['dask'])])} ({load_range('fmpy')})")
 
 
 if __name__ == "__main__":
