@@ -222,6 +222,10 @@ def test_a_dataset_refuses_another_campaign(tiny, tmp_path):
     other = spec.load(write_campaign(tmp_path, TINY.replace("first_seed = 5", "first_seed = 6")))
     with pytest.raises(running.DatasetError, match="holds another campaign"):
         running.run(other, dataset, workers=1, fmus_dir=DIST, syncfmu=SYNCFMU, progress=False)
+    # The same cases through the other master: one dataset holds one engine's rows.
+    other = spec.load(write_campaign(tmp_path, TINY.replace('name = "tiny"', 'name = "tiny"\nengine = "fmpy"')))
+    with pytest.raises(running.DatasetError, match="holds another campaign"):
+        running.run(other, dataset, workers=1, fmus_dir=DIST, syncfmu=SYNCFMU, progress=False)
 
 
 # Enough batches of ~0.2 s each that a worker can be killed, and the run interrupted, while some are left.
@@ -359,7 +363,7 @@ def test_the_fmpy_engine_gives_the_rust_engines_rows(tmp_path):
         dataset = tmp_path / engine
         counts = running.run(campaign, dataset, workers=2, fmus_dir=DIST, syncfmu=SYNCFMU, progress=False)
         assert counts["rows"] == campaign.n_cases == 32
-        assert json.loads((dataset / running.MANIFEST).read_text())["campaign"]["engine"] == engine
+        assert json.loads((dataset / running.MANIFEST).read_text())["campaign"].get("engine", "rust") == engine
         rows[engine] = pd.read_parquet(dataset).sort_values("id").reset_index(drop=True)
     rust, fmpy = rows["rust"], rows["fmpy"]
     assert list(rust.columns) == list(fmpy.columns)

@@ -127,11 +127,14 @@ class Campaign:
         return [self.case(batch.cell, seed) for seed in range(batch.seed_lo, batch.seed_hi)]
 
     def identity(self) -> dict:
-        """What defines the campaign's cases: a dataset holds the cases of one identity only."""
-        return {"scenario": self.scenario, "scenario_data": self.scenario_data, "duration": self.duration,
-                "batch_size": self.batch_size, "stop_above": self.stop_above, "initial_state": self.initial_state,
-                "per_cell": self.per_cell, "first_seed": self.first_seed, "axes": self.axes,
-                "random_law": self.random_law, "engine": self.engine}
+        """What defines the campaign's cases, and the master that ran them: a dataset holds the rows of one
+        identity only. (The engine is named only when it is not the Rust master, so the datasets written
+        before the fmpy engine existed keep their fingerprint.)"""
+        identity = {"scenario": self.scenario, "scenario_data": self.scenario_data, "duration": self.duration,
+                    "batch_size": self.batch_size, "stop_above": self.stop_above,
+                    "initial_state": self.initial_state, "per_cell": self.per_cell, "first_seed": self.first_seed,
+                    "axes": self.axes, "random_law": self.random_law}
+        return identity if self.engine == "rust" else {**identity, "engine": self.engine}
 
     def fingerprint(self) -> str:
         return hashlib.sha256(json.dumps(self.identity(), sort_keys=True).encode()).hexdigest()[:16]

@@ -36,10 +36,13 @@ pub fn batch(args: BatchArgs) -> Result<()> {
         let text = serde_json::to_string(&serde_json::json!({ "cases": planned }))?;
         return std::fs::write(path, text).with_context(|| format!("writing {}", path.display()));
     }
-    let fmus = Fmus::load(&args.fmus)?;
+    // A batch of recorded runs only (the fmpy engine's) needs no FMUs.
+    let fmus = if cases.iter().any(|c| c.recorded.is_none()) { Some(Fmus::load(&args.fmus)?) } else { None };
     let rows = cases
         .iter()
-        .map(|case| batch::run_case(&fmus, case).with_context(|| format!("case {} (seed {})", case.id, case.seed)))
+        .map(|case| {
+            batch::run_case(fmus.as_ref(), case).with_context(|| format!("case {} (seed {})", case.id, case.seed))
+        })
         .collect::<Result<Vec<_>>>()?;
     batch::write_parquet(&rows, &args.out)?;
     let synchronized = rows.iter().filter(|r| r.outcome.synchronized).count();

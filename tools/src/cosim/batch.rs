@@ -219,12 +219,14 @@ pub struct CaseRow<'a> {
     pub wall_time_s: f64,
 }
 
-/// Runs one case through the master under its step policy (or reads its recorded run).
-pub fn run_case<'a>(fmus: &Fmus, case: &'a ResolvedCase<'a>) -> Result<CaseRow<'a>> {
+/// Runs one case through the master under its step policy (or reads its recorded run). `fmus`: None when
+/// every case of the batch brings its recorded run.
+pub fn run_case<'a>(fmus: Option<&Fmus>, case: &'a ResolvedCase<'a>) -> Result<CaseRow<'a>> {
     let started = std::time::Instant::now();
     let (trajectory, wall_time_s) = match case.recorded {
         Some(run) => (run.read(case.comm_step)?, run.wall_time_s),
         None => {
+            let fmus = fmus.ok_or_else(|| anyhow!("case {}: no FMUs loaded to run it", case.id))?;
             let t = master::run_with(fmus, &case.scenario, &case.gain.k, &case.rule, Some(case.stop_above))?;
             (t, started.elapsed().as_secs_f64())
         }
