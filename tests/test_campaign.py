@@ -351,24 +351,45 @@ law = ["random", "constant"]
 """
 
 
-def test_the_fmpy_engine_gives_the_rust_engines_rows(tmp_path):
+# Runs that end in a failed step: the slave started 1e5 and 1e6 away, no divergence limit, until the plant
+# refuses a step (fmi2Discard).
+FAILING = """
+name = "failing"
+scenario = "s1"
+duration = 12.0
+stop_above = 1e300
+[cases]
+per_cell = 1
+[axes]
+gains = ["default", "paper"]
+comm_step = [0.02, 0.04]
+radius = [1e5, 1e6]
+"""
+
+
+@pytest.mark.parametrize("text", [ENGINES, FAILING], ids=["engines", "failing"])
+def test_the_fmpy_engine_gives_the_rust_engines_rows(tmp_path, text):
     """The fmpy master (tests/cosim.py, run in the workers) and the Rust master (syncfmu batch) agree bit for
-    bit, so every column of every row is equal but the case's wall time, which is each master's own."""
+    bit, so every column of every row is equal but the case's wall time, which is each master's own; why a
+    run stopped is written in the same words."""
     need_binaries()
     rows = {}
     for engine in ("rust", "fmpy"):
-        campaign = spec.load(write_campaign(tmp_path, ENGINES.replace('scenario = "s1"',
-                                                                      f'scenario = "s1"\nengine = "{engine}"')))
+        campaign = spec.load(write_campaign(tmp_path, text.replace('scenario = "s1"',
+                                                                   f'scenario = "s1"\nengine = "{engine}"')))
         assert campaign.engine == engine
         dataset = tmp_path / engine
         counts = running.run(campaign, dataset, workers=2, fmus_dir=DIST, syncfmu=SYNCFMU, progress=False)
-        assert counts["rows"] == campaign.n_cases == 32
+        assert counts["rows"] == campaign.n_cases
         assert json.loads((dataset / running.MANIFEST).read_text())["campaign"].get("engine", "rust") == engine
         rows[engine] = pd.read_parquet(dataset).sort_values("id").reset_index(drop=True)
     rust, fmpy = rows["rust"], rows["fmpy"]
     assert list(rust.columns) == list(fmpy.columns)
-    assert rust.synchronized.any() and rust.diverged.any() and rust.stopped.notna().any()
-    assert (rust.step_policy == "certified").any()
+    if text is ENGINES:
+        assert len(rust) == 32 and rust.synchronized.any() and (rust.step_policy == "certified").any()
+        assert rust.stopped.str.endswith(": diverged").any()
+    else:
+        assert rust.stopped.str.contains(r"^slave: fmi2DoStep at t = [0-9.]+ failed: Discard$").all()
     for column in rust.columns:
         if column == "wall_time_s":
             continue

@@ -124,15 +124,19 @@ def _rust_exp3(x: float) -> str:
     return f"{mantissa}e{int(exponent)}"
 
 
+# The FMI 2.0 statuses by number, as the `fmi` crate names a failed call's status (its Fmi2Error).
+FMI2_STATUS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
+
+
 def _stopped_text(stopped: dict) -> str | None:
-    """Why the run stopped early, in the Rust master's words (tools/src/cosim/master.rs: run_with); a failed
-    step names the error as fmpy reports it."""
+    """Why the run stopped early, in the Rust master's words (tools/src/cosim/master.rs: run_with)."""
     if "diverged" in stopped:
         t, e_norm = stopped["diverged"]
         return f"e_norm = {_rust_exp3(e_norm)} at t = {_rust_display(t)}: diverged"
     if "failed" in stopped:
         name, t, error = stopped["failed"]
-        return f"{name}: fmi2DoStep at t = {_rust_display(t)} failed: {error}"
+        status = FMI2_STATUS[error.status] if error.status in range(len(FMI2_STATUS)) else error
+        return f"{name}: fmi2DoStep at t = {_rust_display(t)} failed: {status}"
     return None
 
 
