@@ -89,23 +89,14 @@ fn a_step_policy_that_needs_the_h_star_table_names_the_gain_file_and_field() {
 
 #[test]
 fn a_recorded_run_that_is_not_whole_rows_is_refused_naming_the_file() {
-    let dir = std::env::temp_dir().join(format!("syncfmu-batch-{}-recorded", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let points = dir.join("points.f64");
+    let points = std::env::temp_dir().join(format!("syncfmu-batch-{}-points.f64", std::process::id()));
     // One row and a half of the 16 columns.
     std::fs::write(&points, vec![0u8; 8 * 24]).unwrap();
     let p = points.to_str().unwrap();
     let text = format!(r#"{{"cases": [{{"scenario": "s1", "recorded": {{"points": "{p}", "wall_time_s": 0.1}}}}]}}"#);
-    let cases = dir.join("cases.json");
-    std::fs::write(&cases, text).unwrap();
-    let out = dir.join("rows.parquet");
-    // No FMUs in the folder: a batch of recorded runs needs none.
-    let output = Command::new(env!("CARGO_BIN_EXE_syncfmu"))
-        .args(["batch", cases.to_str().unwrap(), "--out", out.to_str().unwrap(), "--fmus", dir.to_str().unwrap()])
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(output.status.code(), Some(1), "{err}");
+    // No FMUs in the batch's folder: a batch of recorded runs needs none, so the file itself is refused.
+    let (code, err, out) = batch("recorded", &text);
+    assert_eq!(code, 1, "{err}");
     assert!(err.contains(&format!("{p}: 192 bytes is not a whole number of rows of 16 f64")), "{err}");
     assert!(!out.exists());
 }
