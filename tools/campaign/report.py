@@ -67,7 +67,8 @@ def write(dataset, out) -> pathlib.Path:
     laws = sorted(frame.law_kind.unique())
     sections = []
 
-    fig, axes = plt.subplots(len(rows_of), len(laws), figsize=(4.6 * len(laws), 3.8 * len(rows_of)), squeeze=False)
+    fig, axes = plt.subplots(len(rows_of), len(laws), figsize=(4.6 * len(laws) + 1, 4.2 * len(rows_of)),
+                             squeeze=False, layout="constrained")
     for (g, policy), ax_row in zip(rows_of, axes):
         for law, ax in zip(laws, ax_row):
             part = frame[(frame.gains == g) & (frame.step_policy == policy) & (frame.law_kind == law)]
