@@ -4,11 +4,15 @@
   command the report prints), bit for bit, with the figures recomputed here from the simulate CSV by
   their definitions (first time e_norm < 1e-3 and < 1e-6, final and largest e_norm, steps, diverged and
   when); each case exactly once, and each case's inputs those its seed draws.
+- The step policies (fixed, certified, adaptive) through a campaign: every row equals `syncfmu simulate
+  --step-policy` of its case, bit for bit; a policy without the gain's h*(c) table is refused by field.
+- The fmpy engine: a campaign through tests/cosim.py's master gives the Rust engine's rows, every column but
+  the wall time, diverged and failed-step runs included.
 - Resume: a worker process killed mid-campaign, and the whole run interrupted and run again: the dataset
   holds every case once.
 - Bad campaign files name the field.
 - A real `dask scheduler` and `dask worker` as separate processes on 127.0.0.1.
-Kept small (2 cores): a few dozen cases of 2-3 s each."""
+Kept small (2 cores): a few dozen cases of 1-8 s of S1 each."""
 
 import html
 import json
