@@ -458,6 +458,13 @@ def test_a_real_scheduler_and_worker_as_separate_processes(tmp_path):
         rows = pd.read_parquet(tmp_path / "dataset")
         assert sorted(rows.id) == list(range(campaign.n_cases))
         assert rows.steps.min() > 0
+        # The fmpy engine on the same worker process (it imports the checkout's tests/cosim.py there).
+        campaign.engine = "fmpy"
+        running.run(campaign, tmp_path / "fmpy", scheduler=address, fmus_dir=DIST, syncfmu=SYNCFMU, progress=False)
+        fmpy = pd.read_parquet(tmp_path / "fmpy").sort_values("id").reset_index(drop=True)
+        rows = rows.sort_values("id").reset_index(drop=True)
+        for column in ("steps", "final_e_norm", "max_e_norm", "first_below_1e6", "diverged_at", "stopped"):
+            assert all(same(a, b) for a, b in zip(rows[column], fmpy[column])), column
     finally:
         for p in (worker, scheduler):
             p.terminate()
