@@ -16,6 +16,7 @@ import hashlib
 import json
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -87,12 +88,11 @@ def run_batch(cases: list[dict], syncfmu: str, fmus=None, fmus_dir: str | None =
 # --- The fmpy engine ---------------------------------------------------------------------------------------
 
 class _Extracted:
-    """An FMU extracted once per worker, as tests/cosim.py takes it: its folder, description and value
-    references by name."""
+    """An extracted FMU as tests/cosim.py takes it: its folder, description and value references by name."""
 
-    def __init__(self, path: pathlib.Path, directory: pathlib.Path):
-        from fmpy import extract, read_model_description
-        self.directory = extract(str(path), unzipdir=str(directory))
+    def __init__(self, directory: pathlib.Path):
+        from fmpy import read_model_description
+        self.directory = str(directory)
         self.description = read_model_description(self.directory)
         self.vr = {v.name: v.valueReference for v in self.description.modelVariables}
 
@@ -101,10 +101,22 @@ _extracted: dict[str, dict] = {}
 
 
 def _fmpy_fmus(folder: pathlib.Path) -> dict:
+    """The FMUs of `folder` extracted once per machine into a folder named by their hash (staged aside and
+    renamed, so concurrent workers never see half of it), read once per worker process."""
     key = str(folder.resolve())
     if key not in _extracted:
-        unzipped = pathlib.Path(tempfile.mkdtemp(prefix="syncfmu-fmpy-"))
-        _extracted[key] = {n: _Extracted(folder / f"{n}.fmu", unzipped / n) for n in FMU_NAMES}
+        from fmpy import extract
+        root = pathlib.Path(tempfile.gettempdir())
+        target = root / f"syncfmu-campaign-fmpy-{fmus_digest(read_fmus(folder))}"
+        if not target.exists():
+            staging = pathlib.Path(tempfile.mkdtemp(dir=root, prefix=".syncfmu-campaign-fmpy-"))
+            for name in FMU_NAMES:
+                extract(str(folder / f"{name}.fmu"), unzipdir=str(staging / name))
+            try:
+                os.rename(staging, target)
+            except OSError:  # another worker got there first
+                shutil.rmtree(staging, ignore_errors=True)
+        _extracted[key] = {name: _Extracted(target / name) for name in FMU_NAMES}
     return _extracted[key]
 
 
