@@ -85,6 +85,17 @@ def _set_real(p: _Port, values):
     p.fmu.fmi2SetReal(p.fmu.component, p.vr, p.n, p.values)
 
 
+def _loop_ports(law, master, slave, controller):
+    """The variables the closed loop passes between the four FMUs, the same for both interfaces: the law's
+    alpha and enable, the controller's inputs and outputs, the slave's u and both plants' alpha."""
+    return (_Port(law, ["alpha"], c_double), _Port(law, ["enable"], c_int),
+            _Port(controller, ["xm", "ym", "zm", "xs", "ys", "zs"], c_double),
+            _Port(controller, ["enable"], c_int),
+            _Port(controller, ["u1", "u2", "u3", "e1", "e2", "e3", "e_norm"], c_double),
+            _Port(slave, ["u1", "u2", "u3"], c_double), _Port(master, ["alpha"], c_double),
+            _Port(slave, ["alpha"], c_double))
+
+
 def _start(fmus: dict | None, scenario: dict, k, stop: float, interface: str):
     """The four instances, initialized with the scenario's values (both interfaces alike). `fmus` None: the
     scenario's own (an SSP archive's, ssp.py)."""
@@ -134,16 +145,10 @@ def run(fmus: dict | None, scenario: dict, gains=None, comm_step: float | None =
 
     law, master, slave, controller = everyone = list(_start(fmus, scenario, k, stop, "cs"))
 
-    law_alpha = _Port(law, ["alpha"], c_double)
-    law_enable = _Port(law, ["enable"], c_int)
+    (law_alpha, law_enable, controller_states, controller_enable, controller_out, slave_u, master_alpha,
+     slave_alpha) = _loop_ports(law, master, slave, controller)
     master_out = _Port(master, ["x", "y", "z"], c_double)
     slave_out = _Port(slave, ["x", "y", "z"], c_double)
-    controller_states = _Port(controller, ["xm", "ym", "zm", "xs", "ys", "zs"], c_double)
-    controller_enable = _Port(controller, ["enable"], c_int)
-    controller_out = _Port(controller, ["u1", "u2", "u3", "e1", "e2", "e3", "e_norm"], c_double)
-    slave_u = _Port(slave, ["u1", "u2", "u3"], c_double)
-    master_alpha = _Port(master, ["alpha"], c_double)
-    slave_alpha = _Port(slave, ["alpha"], c_double)
 
     rows = []
     i, t = 0, 0.0
@@ -203,14 +208,8 @@ def run_continuous(fmus: dict, scenario: dict, gains=None, output_step: float | 
     grid = np.arange(n + 1) * h
     law, master, slave, controller = everyone = list(_start(fmus, scenario, k, n * h, "me"))
 
-    law_alpha = _Port(law, ["alpha"], c_double)
-    law_enable = _Port(law, ["enable"], c_int)
-    controller_states = _Port(controller, ["xm", "ym", "zm", "xs", "ys", "zs"], c_double)
-    controller_enable = _Port(controller, ["enable"], c_int)
-    controller_out = _Port(controller, ["u1", "u2", "u3", "e1", "e2", "e3", "e_norm"], c_double)
-    slave_u = _Port(slave, ["u1", "u2", "u3"], c_double)
-    master_alpha = _Port(master, ["alpha"], c_double)
-    slave_alpha = _Port(slave, ["alpha"], c_double)
+    (law_alpha, law_enable, controller_states, controller_enable, controller_out, slave_u, master_alpha,
+     slave_alpha) = _loop_ports(law, master, slave, controller)
     x = {p: (c_double * 3)() for p in (master, slave)}
     dx = {p: (c_double * 3)() for p in (master, slave)}
 
