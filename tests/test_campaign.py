@@ -14,6 +14,7 @@
 - A real `dask scheduler` and `dask worker` as separate processes on 127.0.0.1.
 Kept small (2 cores): a few dozen cases of 1-8 s of S1 each."""
 
+import contextlib
 import html
 import json
 import math
@@ -262,15 +263,24 @@ def stop(process):
     process.communicate(timeout=30)
 
 
-def test_killing_a_worker_mid_campaign_loses_no_case_and_runs_none_twice(tmp_path):
-    import psutil
+@contextlib.contextmanager
+def campaign_under_way(tmp_path, parts):
+    """The resumable campaign started as a user starts it, once `parts` of its batches are written: (the
+    campaign, its dataset folder, the process); the process is killed if the test leaves it running."""
     need_binaries()
     path = write_campaign(tmp_path, RESUMABLE)
-    campaign = spec.load(path)
     dataset = tmp_path / "dataset"
     process = start_campaign(path, dataset)
     try:
-        wait_for_parts(dataset, 2, process)
+        wait_for_parts(dataset, parts, process)
+        yield spec.load(path), dataset, process
+    finally:
+        stop(process)
+
+
+def test_killing_a_worker_mid_campaign_loses_no_case_and_runs_none_twice(tmp_path):
+    import psutil
+    with campaign_under_way(tmp_path, 2) as (campaign, dataset, process):
         workers = [c for c in psutil.Process(process.pid).children()
                    if "multiprocessing" in " ".join(c.cmdline()) and "resource_tracker" not in " ".join(c.cmdline())]
         assert workers, "no worker process found"
@@ -278,8 +288,6 @@ def test_killing_a_worker_mid_campaign_loses_no_case_and_runs_none_twice(tmp_pat
         assert len(list(dataset.glob("part-*.parquet"))) < len(campaign.batches()), "killed mid-campaign"
         out, err = process.communicate(timeout=300)
         assert process.returncode == 0, err
-    finally:
-        stop(process)
     left = len(campaign.batches()) - len(list(dataset.glob("part-*.parquet")))
     assert left == 0
     rows = pd.read_parquet(dataset)
@@ -287,17 +295,9 @@ def test_killing_a_worker_mid_campaign_loses_no_case_and_runs_none_twice(tmp_pat
 
 
 def test_an_interrupted_campaign_resumes_where_it_stopped(tmp_path):
-    need_binaries()
-    path = write_campaign(tmp_path, RESUMABLE)
-    campaign = spec.load(path)
-    dataset = tmp_path / "dataset"
-    process = start_campaign(path, dataset)
-    try:
-        wait_for_parts(dataset, 3, process)
+    with campaign_under_way(tmp_path, 3) as (campaign, dataset, process):
         process.send_signal(signal.SIGINT)
         out, err = process.communicate(timeout=60)
-    finally:
-        stop(process)
     assert process.returncode == 130, err
     assert "run the same command again to resume" in err
     done = len(list(dataset.glob("part-*.parquet")))
