@@ -6,7 +6,7 @@ use fmu_controller::law;
 use fmu_plant::ode::dopri5::{self, Tolerances};
 use fmu_plant::physics;
 use nalgebra::{Matrix3, Vector3};
-use syncfmu::design::sampled_lkf::{largest_step, Region, MASTER_BOX, MASTER_SPEED, TABLE_DECAY};
+use syncfmu::design::sampled_lkf::{largest_step, Region, MASTER_BOX, MASTER_RATES, MASTER_SPEED, TABLE_DECAY};
 
 const DEFAULT_K: [f64; 3] = [-8.365151356222949, -40.003831855749276, -0.27669290175274625];
 const TOL: Tolerances = Tolerances { rel_tol: 1e-12, abs_tol: 1e-14 };
@@ -30,13 +30,16 @@ fn advance(alpha: f64, x: [f64; 3], u: [f64; 3], t: f64, h: f64) -> [f64; 3] {
 #[test]
 fn master_stays_in_its_box_at_its_speeds() {
     // alpha fixed over the family, and alpha drawn anew every 0.1 s: 100 s each after a 20-s transient,
-    // sampled every 1 ms. The certificate assumes this box and these speed bounds.
+    // sampled every 1 ms. The certificate assumes this box, and at every state visited the rates of
+    // (z, x, y) under the field at alpha = 0 and at alpha = 1 inside MASTER_RATES (MASTER_SPEED: the older
+    // single box of speeds, kept for the comparison).
     let mut laws: Vec<Box<dyn FnMut() -> f64>> = (0..=5).map(|i| Box::new(move || i as f64 / 5.0) as _).collect();
     for seed in [7, 8] {
         let mut rng = Uniform(seed);
         laws.push(Box::new(move || rng.next()));
     }
     let (mut lo, mut hi, mut speed) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3], [0f64; 3]);
+    let (mut rate_lo, mut rate_hi) = ([[f64::INFINITY; 3]; 2], [[f64::NEG_INFINITY; 3]; 2]);
     for mut law in laws {
         let mut m = [15.0, 20.0, 10.0];
         let mut alpha = law();
@@ -52,10 +55,34 @@ fn master_stays_in_its_box_at_its_speeds() {
                     hi[i] = hi[i].max(m[i]);
                     speed[i] = speed[i].max(d[i].abs());
                 }
+                for (end, a) in [0.0, 1.0].into_iter().enumerate() {
+                    let [dx, dy, dz] = physics::derivatives(a, &m, &[0.0; 3]);
+                    for (i, r) in [dz, dx, dy].into_iter().enumerate() {
+                        rate_lo[end][i] = rate_lo[end][i].min(r);
+                        rate_hi[end][i] = rate_hi[end][i].max(r);
+                    }
+                }
             }
         }
     }
-    println!("box [{lo:?}, {hi:?}], speeds {speed:?}");
+    println!("box [{lo:?}, {hi:?}], speeds {speed:?}, rates (z, x, y) at alpha 0 and 1 [{rate_lo:?}, {rate_hi:?}]");
+    for end in 0..2 {
+        for i in 0..3 {
+            let (b_lo, b_hi) = MASTER_RATES[end][i];
+            assert!(
+                b_lo < rate_lo[end][i] && rate_hi[end][i] < b_hi,
+                "rate {i} at alpha {end}: [{}, {}]",
+                rate_lo[end][i],
+                rate_hi[end][i]
+            );
+            // The margin is about 10% of the largest magnitude: not loose by more than 20% of it.
+            let scale = rate_lo[end][i].abs().max(rate_hi[end][i].abs());
+            assert!(
+                rate_lo[end][i] - b_lo < 0.2 * scale && b_hi - rate_hi[end][i] < 0.2 * scale,
+                "rate {i} at alpha {end}: box loose"
+            );
+        }
+    }
     for i in 0..3 {
         assert!(MASTER_BOX[i].0 < lo[i] && hi[i] < MASTER_BOX[i].1, "component {i}: [{}, {}]", lo[i], hi[i]);
         assert!(speed[i] < MASTER_SPEED[i], "component {i}: speed {}", speed[i]);

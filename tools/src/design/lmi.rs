@@ -138,8 +138,17 @@ impl Solution {
     }
 }
 
+thread_local! {
+    static SOLVES: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
+
+/// The number of SDPs solved on this thread so far (for the solver figures of a search).
+pub fn solves_on_this_thread() -> u64 {
+    SOLVES.with(|c| c.get())
+}
+
 /// A semidefinite program: minimize c^T x subject to F_j(x) >= 0 for every constraint j.
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub struct Sdp {
     variables: usize,
     constraints: Vec<Affine>,
@@ -250,6 +259,7 @@ impl Sdp {
         let settings = builder.build().expect("valid settings");
         let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).expect("a well-formed problem");
         solver.solve();
+        SOLVES.with(|c| c.set(c.get() + 1));
         let s = &solver.solution;
         Solution {
             x: s.x.clone(),
