@@ -36,6 +36,7 @@ pub enum ObjectiveName {
     Feasibility,
     MinGain,
     MaxDecay,
+    MaxSampledStep,
 }
 
 #[derive(Args)]
@@ -44,13 +45,14 @@ pub struct DesignArgs {
     #[arg(long, value_enum, default_value = "box")]
     polytope: Polytope,
     /// feasibility: the paper's problem; min-gain: smallest ||K|| bound for --decay; max-decay: largest
-    /// certified decay rate under --max-gain.
+    /// certified decay rate under --max-gain; max-sampled-step: the largest step h* the held loop's
+    /// certificate proves at --error-level, ||K|| <= --max-gain (writes the h*(c) table as well).
     #[arg(long, value_enum, default_value = "feasibility")]
     objective: ObjectiveName,
     /// Required decay rate lambda (1/s) for min-gain.
     #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
     decay: f64,
-    /// Bound on ||Ka|| (>= ||K||) for max-decay.
+    /// Bound on ||Ka|| (>= ||K||) for max-decay; on ||K|| for max-sampled-step.
     #[arg(long, default_value_t = 100.0, allow_hyphen_values = true)]
     max_gain: f64,
     /// Conditioning cap: I <= Y <= kappa I (min-gain, max-decay).
@@ -59,6 +61,9 @@ pub struct DesignArgs {
     /// Also design for co-simulation with this communication step (s), u held over each step.
     #[arg(long, allow_hyphen_values = true)]
     comm_step: Option<f64>,
+    /// The error level c at which max-sampled-step maximises h*(c).
+    #[arg(long, default_value_t = 1e-2, allow_hyphen_values = true)]
+    error_level: f64,
     /// Write the gain file here (JSON).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -199,10 +204,12 @@ pub fn design_file(args: &DesignArgs) -> Result<GainFile> {
     if let Some(h) = args.comm_step {
         positive("comm-step", h)?;
     }
+    positive("error-level", args.error_level)?;
     let objective = match args.objective {
         ObjectiveName::Feasibility => Objective::Feasibility,
         ObjectiveName::MinGain => Objective::MinGain { decay: args.decay },
         ObjectiveName::MaxDecay => Objective::MaxDecay { max_gain: args.max_gain },
+        ObjectiveName::MaxSampledStep => return sampled_design_file(args),
     };
     let request = Request { polytope: args.polytope, objective, kappa: args.kappa, comm_step: args.comm_step };
     let designed = synthesis::design(&request).map_err(|e| match e {
@@ -251,6 +258,50 @@ pub fn design_file(args: &DesignArgs) -> Result<GainFile> {
         designed.solver.clone(),
         command_line(),
     ))
+}
+
+/// `design --objective max-sampled-step`: the gain, its best continuous certificates (segment and box), and
+/// its h*(c) table. The design's own certificate is checked again by nalgebra inside the search; the table
+/// recomputes every level.
+fn sampled_design_file(args: &DesignArgs) -> Result<GainFile> {
+    use syncfmu::design::sampled_synthesis::max_sampled_step;
+    let decay = sampled_lkf::TABLE_DECAY;
+    let started = std::time::Instant::now();
+    let solves = syncfmu::design::lmi::solves_on_this_thread();
+    let designed = max_sampled_step(args.error_level, decay, args.max_gain, args.comm_step).ok_or_else(|| Exit {
+        code: EXIT_INFEASIBLE,
+        message: format!(
+            "infeasible: no gain with ||K|| <= {} is certified at any step at error level {}; nothing was written",
+            args.max_gain, args.error_level
+        ),
+    })?;
+    let record = SolverRecord {
+        solver: syncfmu::design::lmi::SOLVER.into(),
+        status: "Solved".into(),
+        solves: (syncfmu::design::lmi::solves_on_this_thread() - solves) as u32,
+        iterations: 0,
+        solve_time_s: started.elapsed().as_secs_f64(),
+    };
+    let k = designed.k;
+    let certs = certificates(&k, args.kappa.max(1e5), &mut SolverRecord::default());
+    let Some(p) = certs.iter().find(|(c, _)| c.polytope == Polytope::Segment).and_then(|(_, p)| *p) else {
+        return Err(Exit {
+            code: EXIT_CHECK_FAILED,
+            message: format!("no Lyapunov matrix certifies the designed K = {k:?} on the segment; nothing was written"),
+        }
+        .into());
+    };
+    let polytopes = certs.into_iter().map(|(c, _)| c).collect();
+    let mut file = GainFile::new(k, &p, Polytope::Segment, polytopes, None, record, command_line());
+    file.proven.push(format!(
+        "designed for the held loop (max-sampled-step, ||K|| <= {}): h*(c = {:e}) = {:.4} ms certified (the search's cap, the functional's necessary condition for gains with ||K P^-1|| under the bound: {:.4} ms)",
+        args.max_gain,
+        args.error_level,
+        designed.h_star_s * 1e3,
+        designed.necessary_step_s * 1e3
+    ));
+    file.sampled_certificate = Some(SampledCertificate::of(&k, decay));
+    Ok(file)
 }
 
 /// `design`'s options alone, to read back the command line a gain file records.

@@ -17,5 +17,6 @@ pub mod lyapunov;
 pub mod paper;
 pub mod sampled;
 pub mod sampled_lkf;
+pub mod sampled_synthesis;
 pub mod synthesis;
 pub mod transverse_exponent;
