@@ -10,8 +10,8 @@
 //! G e = [0, -(z_m e1 + x_s e3), y_m e1 + x_s e2]   (the terms the controller cancels at t_k),
 //! ```
 //!
-//! with the master in its attractor box ([`MASTER_BOX`]), |dG| bounded entry by entry by tau times the
-//! speeds of z_m, x_s, y_m ([`MASTER_SPEED`], plus the error's own speed in x_s), and the slave within
+//! with the master in its attractor box ([`MASTER_BOX`]), dG = tau D with D in a box of the rates of z_m, x_s,
+//! y_m per end of the family ([`MASTER_RATES`], plus the error's own rate in x_s), and the slave within
 //! error level c of the master. The functional, on [t_k, t_k+1),
 //!
 //! ```text
