@@ -12,10 +12,15 @@ use syncfmu::cosim::case::DIVERGED_ABOVE;
 use syncfmu::cosim::continuous;
 use syncfmu::cosim::master::{self, Fmus};
 use syncfmu::cosim::scenario::{ms_label, paper_runs, Interface, PaperRun, Scenario};
+use syncfmu::cosim::step_policy::{StepPolicy, StepRule};
 use syncfmu::design::gain_file::GainFile;
 use syncfmu::design::paper;
 use syncfmu::models::{self, Packaging};
-use syncfmu::report::{self, plots::thin, Report, RunRecord, SweepPoint};
+use syncfmu::report::{self, plots::thin, PolicyRun, Report, RunRecord, SweepPoint};
+
+/// The step policies' base step (the default gain's design step) and how far the far start puts the slave.
+const POLICY_STEP: f64 = 0.02;
+const POLICY_DISTANCE: f64 = 1000.0;
 
 /// The communication steps of the sweep (s), on S1: around each gain's limit.
 const SWEEP_PAPER: [f64; 9] = [0.5e-3, 1e-3, 2e-3, 3e-3, 3.25e-3, 3.5e-3, 3.75e-3, 4e-3, 5e-3];
@@ -136,7 +141,7 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
 
     // Every scenario under each run of tests/runs.toml, as the fmpy tests.
     let paper_runs = paper_runs()?;
-    let total = scenarios.len() * paper_runs.len() + SWEEP_PAPER.len() + SWEEP_DEFAULT.len();
+    let total = scenarios.len() * paper_runs.len() + SWEEP_PAPER.len() + SWEEP_DEFAULT.len() + gains.len() * 2 * 3;
     let bar = ProgressBar::new(total as u64);
     bar.set_style(
         ProgressStyle::with_template("{elapsed:>4} [{bar:40}] {pos}/{len} {msg}")
@@ -198,6 +203,33 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
             bar.inc(1);
         }
     }
+    // The step policies on S1 at 20 ms, from S1's start and with the slave 1000 from the master.
+    let mut policies = vec![];
+    let mut far = s1.clone();
+    far.slave_ic = std::array::from_fn(|i| s1.master_ic[i] + POLICY_DISTANCE / 3f64.sqrt());
+    for (name, g) in &gains {
+        for (start, scenario) in [("S1's", &s1), ("slave 1000 from the master", &far)] {
+            for policy in [StepPolicy::Fixed, StepPolicy::Certified, StepPolicy::Adaptive] {
+                bar.set_message(format!("step policy {} {name}", policy.name()));
+                let rule = StepRule::new(policy, POLICY_STEP, g.sampled_certificate.as_ref())?;
+                let trajectory = master::run_with(&fmus, scenario, &g.k, &rule, Some(DIVERGED_ABOVE))?;
+                let steps: Vec<f64> = trajectory.rows.windows(2).map(|w| w[1].time - w[0].time).collect();
+                let last = trajectory.rows.last().map_or(f64::NAN, |r| r.e_norm);
+                policies.push(PolicyRun {
+                    gains: name.clone(),
+                    start: start.into(),
+                    policy: policy.name(),
+                    steps: steps.len(),
+                    shortest: steps.iter().copied().fold(f64::INFINITY, f64::min),
+                    longest: steps.iter().copied().fold(0.0, f64::max),
+                    first_below_1e6: trajectory.first_below(1e-6),
+                    final_e_norm: last,
+                    diverged: trajectory.stopped.is_some() || last.is_nan() || last >= 1.0,
+                });
+                bar.inc(1);
+            }
+        }
+    }
     let campaign = (!args.no_campaign).then(|| {
         bar.set_message("the small Monte-Carlo campaign (Dask)");
         small_campaign(out)
@@ -212,6 +244,8 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
         runs,
         sweep,
         sweep_scenario: format!("{} ({})", s1.name, s1.description),
+        policies,
+        policy_scenario: format!("{} at {} ms", s1.name, ms_label(POLICY_STEP)),
         command: format!("cargo syncfmu reproduce --out {}", out.display()),
         elapsed_s: started.elapsed().as_secs_f64(),
     };

@@ -30,11 +30,28 @@ pub struct SweepPoint {
     pub diverged: bool,
 }
 
+/// One run under a step policy (the steps it took), docs/held-loop.md.
+pub struct PolicyRun {
+    pub gains: String,
+    /// Which start: the scenario's own, or the slave moved away from the master.
+    pub start: String,
+    pub policy: &'static str,
+    pub steps: usize,
+    pub shortest: f64,
+    pub longest: f64,
+    pub first_below_1e6: Option<f64>,
+    pub final_e_norm: f64,
+    pub diverged: bool,
+}
+
 pub struct Report {
     pub gains: Vec<(String, GainFile)>,
     pub runs: Vec<RunRecord>,
     pub sweep: Vec<SweepPoint>,
     pub sweep_scenario: String,
+    /// The step policies on S1 at the policies' base step (`policy_scenario` says which).
+    pub policies: Vec<PolicyRun>,
+    pub policy_scenario: String,
     pub command: String,
     pub elapsed_s: f64,
     /// The small Monte-Carlo campaign (its page is campaign/report.html): its summary, or why it did not
@@ -235,6 +252,34 @@ fn scenario_figures(id: &str, runs: &[&RunRecord]) -> String {
     s + "</div>\n"
 }
 
+fn policy_section(report: &Report) -> String {
+    if report.policies.is_empty() {
+        return String::new();
+    }
+    let mut s = format!(
+        "<h2>Step policies</h2><p>{}: the steps each policy takes (docs/held-loop.md): <code>fixed</code> the \
+         scenario's step; <code>certified</code> at every point the step h*(c) the gain file's held-loop table proves \
+         for the current error level (never above the scenario's step); <code>adaptive</code> certified while \
+         ||e|| &gt; 50, then the scenario's step.</p>\n<table><tr><th>gain</th><th>start</th><th>policy</th>\
+         <th>steps</th><th>shortest / longest step (ms)</th><th>|e| &lt; 1e-6 from (s)</th><th>final |e|</th></tr>\n",
+        esc(&report.policy_scenario)
+    );
+    for p in &report.policies {
+        s.push_str(&format!(
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.4} / {:.4}</td><td>{}</td><td>{}</td></tr>\n",
+            p.gains,
+            esc(&p.start),
+            p.policy,
+            p.steps,
+            p.shortest * 1e3,
+            p.longest * 1e3,
+            time_or_never(p.first_below_1e6),
+            if p.diverged { "<span class=bad>diverged</span>".to_string() } else { format!("{:.2e}", p.final_e_norm) }
+        ));
+    }
+    s + "</table>\n"
+}
+
 pub fn html(report: &Report) -> String {
     let mut ids: Vec<&str> = report.runs.iter().map(|r| r.scenario_id.as_str()).collect();
     ids.dedup();
@@ -268,6 +313,7 @@ term is outside it.</p>
 {summary}
 <h2>The communication step</h2>
 {sweep}
+{policies}
 {campaign}
 <h2>Figures</h2>
 {figures}
@@ -278,6 +324,7 @@ term is outside it.</p>
         certificates = certificate_table(&report.gains),
         summary = summary_table(&report.runs),
         sweep = sweep_section(report),
+        policies = policy_section(report),
         figures = figures,
         campaign = campaign_section(&report.campaign),
     )
