@@ -4,8 +4,10 @@
 use syncfmu::design::held_loop::{error_norms, error_norms_from, S1};
 use syncfmu::design::transverse_exponent::largest_exponent;
 
+mod common;
+use common::default_k;
+
 const PAPER_K: [f64; 3] = [-28.3433, -543.0217, 1.0950];
-const DEFAULT_K: [f64; 3] = [-8.365151356222949, -40.003831855749276, -0.27669290175274625];
 
 /// Synchronized: ||e|| below 1e-6 at the end of the run.
 fn syncs(norms: &[f64]) -> bool {
@@ -23,20 +25,21 @@ fn papers_gain_exponent_changes_sign_where_s1_stops_synchronizing() {
 
 #[test]
 fn default_gain_exponent_predicts_the_small_error_limit_not_s1s() {
+    let k = default_k();
     // S1 from its large initial error (||e0|| = 26) syncs at 30 ms and diverges at 35 ms, yet lambda_max is
     // still negative at 35 and 45 ms: the exponent is the limit of the loop linearised at e = 0. Started
     // 1e-3 from the master, the nonlinear loop indeed syncs at 45 ms; at 55 ms lambda_max > 0 (the Lorenz
     // system's exponent, measured +1.8 /s; Lü and Chen stay negative) and, alpha held at 0, it diverges.
-    assert!(syncs(&error_norms(&DEFAULT_K, 0.03, 30.0, |t| S1::read().alpha(t))));
-    assert!(!syncs(&error_norms(&DEFAULT_K, 0.035, 30.0, |t| S1::read().alpha(t))));
+    assert!(syncs(&error_norms(&k, 0.03, 30.0, |t| S1::read().alpha(t))));
+    assert!(!syncs(&error_norms(&k, 0.035, 30.0, |t| S1::read().alpha(t))));
     for h in [0.03, 0.035, 0.045] {
-        let l = largest_exponent(&DEFAULT_K, h);
+        let l = largest_exponent(&k, h);
         assert!(l < -0.5, "lambda_max({h}) = {l}");
     }
     let s1 = S1::read();
     let near = [s1.master_ic[0] + 1e-3, s1.master_ic[1], s1.master_ic[2]];
-    assert!(syncs(&error_norms_from(&DEFAULT_K, 0.045, 30.0, |t| s1.alpha(t), s1.master_ic, near)));
-    let l = largest_exponent(&DEFAULT_K, 0.055);
+    assert!(syncs(&error_norms_from(&k, 0.045, 30.0, |t| s1.alpha(t), s1.master_ic, near)));
+    let l = largest_exponent(&k, 0.055);
     assert!(l > 0.5, "lambda_max(55 ms) = {l}");
-    assert!(!syncs(&error_norms_from(&DEFAULT_K, 0.055, 30.0, |_| 0.0, s1.master_ic, near)));
+    assert!(!syncs(&error_norms_from(&k, 0.055, 30.0, |_| 0.0, s1.master_ic, near)));
 }

@@ -8,20 +8,10 @@ use fmu_plant::physics;
 use nalgebra::{Matrix3, Vector3};
 use syncfmu::design::sampled_lkf::{largest_step, Region, MASTER_BOX, MASTER_RATES, MASTER_SPEED, TABLE_DECAY};
 
-const DEFAULT_K: [f64; 3] = [-8.365151356222949, -40.003831855749276, -0.27669290175274625];
-const TOL: Tolerances = Tolerances { rel_tol: 1e-12, abs_tol: 1e-14 };
+mod common;
+use common::{default_k, Uniform};
 
-/// SplitMix64, as uniform numbers in [0, 1).
-struct Uniform(u64);
-impl Uniform {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        (z ^ (z >> 31)) as f64 / 2f64.powi(64)
-    }
-}
+const TOL: Tolerances = Tolerances { rel_tol: 1e-12, abs_tol: 1e-14 };
 
 fn advance(alpha: f64, x: [f64; 3], u: [f64; 3], t: f64, h: f64) -> [f64; 3] {
     dopri5::integrate(|_, x| physics::derivatives(alpha, x, &u), t, x, t + h, TOL).expect("a finite step").0
@@ -97,9 +87,10 @@ fn master_stays_in_its_box_at_its_speeds() {
 
 #[test]
 fn lyapunov_function_falls_at_every_communication_point_at_the_certified_step() {
+    let k = default_k();
     let mut rng = Uniform(2024);
     for c in [1e-2, 1.0, 10.0] {
-        let (h, cert) = largest_step(&DEFAULT_K, &Region::held_loop(&DEFAULT_K, c), TABLE_DECAY, 2e-3)
+        let (h, cert) = largest_step(&k, &Region::held_loop(&k, c), TABLE_DECAY, 2e-3)
             .unwrap_or_else(|| panic!("level {c}: nothing certified"));
         let p = Matrix3::from_fn(|i, j| cert.p[i][j]);
         let v = |e: &[f64; 3]| {
@@ -121,7 +112,7 @@ fn lyapunov_function_falls_at_every_communication_point_at_the_certified_step() 
                 let t = step as f64 * h;
                 let alpha = rng.next();
                 let before = v(&law::error(&m, &s));
-                let u = law::control(&DEFAULT_K, &m, &s);
+                let u = law::control(&k, &m, &s);
                 m = advance(alpha, m, [0.0; 3], t, h);
                 s = advance(alpha, s, u, t, h);
                 let after = v(&law::error(&m, &s));

@@ -12,9 +12,8 @@ use syncfmu::design::gain_file::GainFile;
 use syncfmu::design::held_loop::error_norms_from;
 use syncfmu::design::sampled_lkf::{check, Region};
 
-fn shipped(name: &str) -> GainFile {
-    GainFile::read(&syncfmu::models::workspace_root().join(format!("tools/gains/{name}.json"))).unwrap()
-}
+mod common;
+use common::shipped_gain as shipped;
 
 fn h_star(file: &GainFile, c: f64) -> f64 {
     let table = file.sampled_certificate.as_ref().expect("the gain file carries its h*(c) table");

@@ -8,22 +8,13 @@ use fmu_controller::law;
 use fmu_plant::ode::dopri5::{self, Tolerances};
 use fmu_plant::physics;
 use syncfmu::cosim::step_policy::{StepPolicy, StepRule};
-use syncfmu::design::gain_file::GainFile;
+
+mod common;
+use common::{shipped_gain, Uniform};
 
 const TOL: Tolerances = Tolerances { rel_tol: 1e-11, abs_tol: 1e-12 };
 const BASE: f64 = 0.02;
 const DURATION: f64 = 12.0;
-
-struct Uniform(u64);
-impl Uniform {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        (z ^ (z >> 31)) as f64 / 2f64.powi(64)
-    }
-}
 
 fn advance(alpha: f64, x: [f64; 3], u: [f64; 3], t: f64, h: f64) -> Option<[f64; 3]> {
     let r = dopri5::integrate(|_, x| physics::derivatives(alpha, x, &u), t, x, t + h, TOL).ok()?.0;
@@ -55,7 +46,7 @@ fn run(rule: &StepRule, k: &[f64; 3], master: [f64; 3], slave: [f64; 3], alphas:
 
 #[test]
 fn certified_and_adaptive_synchronize_where_the_fixed_step_fails() {
-    let file = GainFile::read(&syncfmu::models::workspace_root().join("tools/gains/default.json")).unwrap();
+    let file = shipped_gain("default");
     let table = file.sampled_certificate.as_ref().expect("tools/gains/default.json carries the h*(c) table");
     let rule = |p| StepRule::new(p, BASE, Some(table)).unwrap();
     let mut rng = Uniform(11);
