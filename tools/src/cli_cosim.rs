@@ -8,6 +8,7 @@ use syncfmu::cosim::continuous;
 use syncfmu::cosim::master::{self, Fmus};
 use syncfmu::cosim::scenario::{ms_label, Interface, Scenario};
 use syncfmu::cosim::step_policy::{StepPolicy, StepRule};
+use syncfmu::cosim::trajectory::CsvStream;
 use syncfmu::design::gain_file::GainFile;
 
 /// FMU log messages on stderr, with the instance name (the `fmi` crate logs through the `log` crate).
@@ -87,8 +88,13 @@ pub fn simulate(args: SimulateArgs) -> Result<()> {
     if let Some(limit) = args.stop_above.filter(|v| v.is_nan() || *v <= 0.0) {
         anyhow::bail!("--stop-above = {limit} must be a positive number");
     }
+    // Co-simulated rows are formatted on a second thread while the run goes on (CsvStream).
+    let mut stream = None;
     let trajectory = match args.interface {
-        Interface::Cs => master::run_with(&fmus, &scenario, &gain.k, &rule, args.stop_above)?,
+        Interface::Cs => {
+            let csv = stream.insert(CsvStream::default());
+            master::run_observed(&fmus, &scenario, &gain.k, &rule, args.stop_above, &mut |row| csv.push(row))?
+        }
         Interface::Me if args.stop_above.is_some() => anyhow::bail!("--stop-above applies to --interface cs"),
         Interface::Me if policy != StepPolicy::Fixed => anyhow::bail!("--step-policy applies to --interface cs"),
         Interface::Me => continuous::run(&fmus, &scenario, &gain.k, h, continuous::TOLERANCES)?,
@@ -99,7 +105,10 @@ pub fn simulate(args: SimulateArgs) -> Result<()> {
     let csv =
         args.out.join(format!("{}-{label}-{}ms{}{suffix}.csv", scenario.id, ms_label(h), args.interface.suffix()));
     let writing = std::time::Instant::now();
-    trajectory.write_csv(&csv)?;
+    match stream {
+        Some(stream) => stream.finish(&csv)?,
+        None => trajectory.write_csv(&csv)?,
+    }
     let written = writing.elapsed();
     let s = trajectory.summary(&gain.k, &gain.p_matrix(), gain.certificate.decay_rate, scenario.switches_controller());
     let t = |x: Option<f64>| x.map_or("never".into(), |t| format!("{t:.3} s"));
@@ -138,7 +147,8 @@ pub fn simulate(args: SimulateArgs) -> Result<()> {
         let since_main = PROCESS_MAIN.get().map_or(f64::NAN, |t| ms(t.elapsed()));
         println!(
             "  time: loading the FMUs {:.1} ms, stepping {:.1} ms, writing the CSV {:.1} ms; {since_main:.1} ms since main \
-             (the rest of the wall time: the process start and its exit)",
+             (the rest of the wall time: the process start and its exit; co-simulated rows are formatted during the \
+             stepping, what is left after it counts as writing)",
             ms(started - loading),
             ms(elapsed),
             ms(written),

@@ -153,6 +153,19 @@ pub fn run_with(
     rule: &StepRule,
     diverged_above: Option<f64>,
 ) -> Result<Trajectory> {
+    run_observed(fmus, scenario, k, rule, diverged_above, &mut |_| {})
+}
+
+/// As [`run_with`], and hands each row to `on_row` as soon as it is taken (a CSV written while the run goes
+/// on: `simulate`).
+pub fn run_observed(
+    fmus: &Fmus,
+    scenario: &Scenario,
+    k: &[f64; 3],
+    rule: &StepRule,
+    diverged_above: Option<f64>,
+    on_row: &mut dyn FnMut(&Row),
+) -> Result<Trajectory> {
     let h = rule.base();
     let fixed = rule.policy() == StepPolicy::Fixed;
     let n = (scenario.duration / h).round() as usize;
@@ -187,7 +200,7 @@ pub fn run_with(
         check("fmi2SetReal", "controller", controller.instance.set_real(&c_states, &states))?;
         check("fmi2SetBoolean", "controller", controller.instance.set_boolean(&c_enable, &enable))?;
         check("fmi2GetReal", "controller", controller.instance.get_real(&c_out, &mut y))?;
-        rows.push(Row {
+        let row = Row {
             time: t,
             alpha: alpha[0],
             enable: enable[0] != 0,
@@ -196,7 +209,9 @@ pub fn run_with(
             u: [y[0], y[1], y[2]],
             e: [y[3], y[4], y[5]],
             e_norm: y[6],
-        });
+        };
+        on_row(&row);
+        rows.push(row);
         if (fixed && i == n) || (!fixed && t >= stop * (1.0 - 1e-12)) {
             break;
         }

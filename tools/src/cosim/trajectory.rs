@@ -140,13 +140,62 @@ impl Trajectory {
             let workers: Vec<_> = self.rows.chunks(block).map(|rows| scope.spawn(move || csv_rows(rows))).collect();
             workers.into_iter().map(|w| w.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))).collect()
         });
-        let write = || -> std::io::Result<()> {
-            let mut f = std::fs::File::create(path)?;
-            writeln!(f, "{}", FIELDS.join(","))?;
-            blocks.iter().try_for_each(|b| f.write_all(b))
-        };
-        write().with_context(|| format!("writing {}", path.display()))
+        write_blocks(path, &blocks)
     }
+}
+
+/// A CSV written while the run goes on: rows are handed over in blocks to a second thread that formats
+/// them as they come, so that on two cores the formatting (most of a CSV's cost) overlaps the stepping;
+/// [`CsvStream::finish`] writes the file. The same bytes as [`Trajectory::write_csv`].
+pub struct CsvStream {
+    block: Vec<Row>,
+    to_formatter: std::sync::mpsc::Sender<Vec<Row>>,
+    formatter: std::thread::JoinHandle<Vec<Vec<u8>>>,
+}
+
+/// Rows handed to the formatter at a time: large enough that handing over costs nothing, small enough
+/// that the formatter keeps pace with the run.
+const STREAM_BLOCK: usize = 2048;
+
+impl Default for CsvStream {
+    fn default() -> Self {
+        let (to_formatter, blocks) = std::sync::mpsc::channel::<Vec<Row>>();
+        let formatter = std::thread::spawn(move || blocks.iter().map(|rows| csv_rows(&rows)).collect());
+        CsvStream { block: Vec::with_capacity(STREAM_BLOCK), to_formatter, formatter }
+    }
+}
+
+impl CsvStream {
+    pub fn push(&mut self, row: &Row) {
+        self.block.push(*row);
+        if self.block.len() == STREAM_BLOCK {
+            self.hand_over();
+        }
+    }
+
+    fn hand_over(&mut self) {
+        let block = std::mem::replace(&mut self.block, Vec::with_capacity(STREAM_BLOCK));
+        // The formatter ends only when this stream is dropped or finished, so the send cannot fail.
+        let _ = self.to_formatter.send(block);
+    }
+
+    /// Formats what is left, waits for the formatter and writes the file: header, then the blocks in order.
+    pub fn finish(mut self, path: &Path) -> Result<()> {
+        self.hand_over();
+        let CsvStream { to_formatter, formatter, .. } = self;
+        drop(to_formatter);
+        let blocks = formatter.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        write_blocks(path, &blocks)
+    }
+}
+
+fn write_blocks(path: &Path, blocks: &[Vec<u8>]) -> Result<()> {
+    let write = || -> std::io::Result<()> {
+        let mut f = std::fs::File::create(path)?;
+        writeln!(f, "{}", FIELDS.join(","))?;
+        blocks.iter().try_for_each(|b| f.write_all(b))
+    };
+    write().with_context(|| format!("writing {}", path.display()))
 }
 
 /// The CSV lines of these rows.
