@@ -345,7 +345,7 @@ pub fn certify(k: &[f64; 3], region: &Region, h: f64, decay: f64) -> Option<Cert
     certify_from(k, region, h, decay, &mut vec![])
 }
 
-/// As [`certify`], the cutting rounds of [`solve_by_cuts`] started from `active` (and it updated).
+/// As [`certify`], the cutting rounds of `solve_by_cuts` started from `active` (and it updated).
 pub fn certify_from(k: &[f64; 3], region: &Region, h: f64, decay: f64, active: &mut Vec<usize>) -> Option<Certificate> {
     let mut sdp = Sdp::new();
     let v = Variables { p: sdp.symmetric(3), u: sdp.symmetric(3), n: sdp.matrix(6, 3) };
