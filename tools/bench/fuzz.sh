@@ -3,11 +3,7 @@
 # in batches of 50000 calls, one child process each, and the corrupted-state campaign. The test suite runs
 # 10^5 calls (tests/test_reliability.py). Usage: tools/bench/fuzz.sh [CALLS] [SEED]; the report goes to
 # out/fuzz.json and the figures into docs/reliability.md by hand.
-set -euo pipefail
-root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-cd "$root"
-tools/scripts/setup.sh
-cargo syncfmu package --out dist >/dev/null
+source "$(dirname "${BASH_SOURCE[0]}")/prepare.sh"
 mkdir -p out
 .venv/bin/python tests/fmi_fuzz.py --fmus dist --campaign --json out/fuzz-campaign.json >/dev/null
 .venv/bin/python tests/fmi_fuzz.py --fmus dist --calls "${1:-1e7}" --seed "${2:-1}" --batch 50000 --json out/fuzz.json >/dev/null

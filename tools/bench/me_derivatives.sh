@@ -1,10 +1,7 @@
 #!/usr/bin/env bash
 # The cost of the plant's model exchange right-hand side through the packaged binary, beside a co-simulation
 # step of the same binary (tools/bench/me_derivatives.c). Results: BENCHMARKS.md.
-set -euo pipefail
-root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-cd "$root"
-cargo syncfmu package --out dist >/dev/null
+source "$(dirname "${BASH_SOURCE[0]}")/prepare.sh"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 unzip -q dist/UnifiedChaoticSystem.fmu -d "$work/fmu"
