@@ -56,8 +56,8 @@ impl Model for SyncController {
         identifier: "SyncController",
         description: "Nonlinear state-feedback synchronization of two unified chaotic systems (Pan, Das & Routh)",
         documentation_html: include_str!("documentation.html"),
-        default_stop_time: 30.0,
-        default_step_size: 1e-3,
+        default_stop_time: fmu_runtime::model::PAPER_STOP_TIME,
+        default_step_size: fmu_runtime::model::PAPER_STEP_SIZE,
     };
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
 

@@ -70,8 +70,8 @@ impl Model for UnifiedChaoticSystem {
         identifier: "UnifiedChaoticSystem",
         description: "Unified chaotic system (Lorenz / Lü / Chen family) with additive control inputs",
         documentation_html: include_str!("documentation.html"),
-        default_stop_time: 30.0,
-        default_step_size: 1e-3,
+        default_stop_time: fmu_runtime::model::PAPER_STOP_TIME,
+        default_step_size: fmu_runtime::model::PAPER_STEP_SIZE,
     };
     /// The importer's tolerance (fmi2SetupExperiment) is the adaptive solver's relative tolerance.
     const TOLERANCE: Option<Var> = Some(Var::RelTol);

@@ -86,6 +86,11 @@ impl<V: VariableSet> Values<V> {
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepFailure(pub String);
 
+/// The DefaultExperiment this project's models declare: the paper's runs, 30 s at a 1-ms communication step.
+/// The runs themselves are the scenario files (tests/scenarios/); tools/tests/golden.rs holds S1 to these.
+pub const PAPER_STOP_TIME: f64 = 30.0;
+pub const PAPER_STEP_SIZE: f64 = 1e-3;
+
 /// Descriptive metadata that goes into modelDescription.xml and documentation/index.html.
 pub struct ModelInfo {
     /// modelName and modelIdentifier: the binary is `binaries/<platform>/<IDENTIFIER>.so`.

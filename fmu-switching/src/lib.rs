@@ -126,8 +126,8 @@ impl Model for SwitchingLaw {
         description:
             "Switching laws of the unified system's alpha and of the controller's enable (Pan, Das & Routh, §4)",
         documentation_html: include_str!("documentation.html"),
-        default_stop_time: 30.0,
-        default_step_size: 1e-3,
+        default_stop_time: fmu_runtime::model::PAPER_STOP_TIME,
+        default_step_size: fmu_runtime::model::PAPER_STEP_SIZE,
     };
 
     fn validate(v: &Values<Var>) -> Result<(), String> {

@@ -27,3 +27,16 @@ fn guid_is_a_hash_of_the_description() {
     assert_ne!(guid_with::<Plant>(&[(Var::X0, 16.0)]), guid::<Plant>());
     assert_eq!(guid_with::<Plant>(&[(Var::X0, 15.0)]), guid::<Plant>(), "x0 starts at 15");
 }
+
+#[test]
+fn every_model_declares_the_paper_run_as_its_default_experiment() {
+    use fmu_runtime::model::{PAPER_STEP_SIZE, PAPER_STOP_TIME};
+    let s1 = syncfmu::cosim::scenario::Scenario::find("s1").unwrap();
+    assert_eq!((s1.duration, s1.comm_step), (PAPER_STOP_TIME, PAPER_STEP_SIZE), "tests/scenarios/s1.toml");
+    let expected =
+        format!(r#"<DefaultExperiment startTime="0" stopTime="{PAPER_STOP_TIME}" stepSize="{PAPER_STEP_SIZE}""#);
+    for fmu in syncfmu::models::ALL {
+        let xml = (fmu.describe)().model_description;
+        assert!(xml.contains(&expected), "{}: no {expected}", fmu.identifier);
+    }
+}
