@@ -1,54 +1,93 @@
-//! The registry of FMU-state handles: the pointers handed to the importer for snapshots, each listed
-//! with the GUID of the model that made it, so that a foreign, stale or already freed pointer is refused
-//! without the memory behind it ever being read.
+//! The registry of FMU-state handles: what the importer holds for each snapshot is a number, not an
+//! address, and the snapshots stay here, each with the instance that made it (issue 24, items 1 and 6):
+//!
+//! - A handle is never reused: a stale one (freed) is refused even when a new state exists, and one of
+//!   another binary (each has its own registry, its handles salted by the binary) is not found.
+//! - A snapshot is keyed by its type ([`Any`]): it is only ever handed out as the type it was made as.
+//! - The registry's lock is held while a snapshot is read or changed ([`with`]), so instances on several
+//!   threads may share states (FMI allows it for instances of one FMU): no state is read while another
+//!   thread overwrites or frees it, and no two threads hold it mutably.
+//! - fmi2FreeInstance frees the states its instance made ([`free_owned_by`]); a handle to one of them is
+//!   refused from then on.
+//!
+//! The lock is one for all states: FMU-state calls are short (a copy of the values, or their bytes), and
+//! no code that logs or calls back into the FMU runs under it.
 
-use crate::core::snapshot::Snapshot;
-use crate::model::Model;
+use std::any::Any;
 use std::collections::BTreeMap;
 use std::ffi::c_void;
-use std::sync::Mutex;
+use std::sync::{Mutex, MutexGuard};
 
-/// Every snapshot handed out as an FMU state and not yet freed, with its model's GUID.
-static LIVE: Mutex<BTreeMap<usize, String>> = Mutex::new(BTreeMap::new());
-
-fn live() -> std::sync::MutexGuard<'static, BTreeMap<usize, String>> {
-    // A panic while the lock was held cannot leave the map half-changed (one insert or remove).
-    LIVE.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+struct Entry {
+    /// The component that made the state (its address while it lives).
+    owner: usize,
+    snapshot: Box<dyn Any + Send>,
 }
 
-/// Hands the snapshot to the importer; [`find`] finds it again, [`free`] ends it.
-pub(crate) fn hand_out<M: Model>(snapshot: Snapshot<M>) -> *mut c_void {
-    let guid = snapshot.guid.clone();
-    let raw = Box::into_raw(Box::new(snapshot));
-    live().insert(raw as usize, guid);
-    raw.cast()
+struct Registry {
+    /// How many handles were handed out: the next one's number.
+    made: u64,
+    live: BTreeMap<usize, Entry>,
 }
 
-/// The snapshot behind `handle` if it is a live one of a model with this GUID; `None` otherwise (NULL,
-/// another model's, freed, or not a snapshot at all).
-///
-/// # Safety
-/// No other reference to the same snapshot is in use for `'a` (the standard serializes the calls that
-/// use one FMU state).
-pub(crate) unsafe fn find<'a, M: Model>(handle: *mut c_void, guid: &str) -> Option<&'a mut Snapshot<M>> {
-    let listed = live().get(&(handle as usize)).is_some_and(|g| g == guid);
-    // SAFETY: listed in LIVE means made by `hand_out` for a model with this GUID, i.e. a
-    // `Box<Snapshot<M>>` (GUIDs differ between models) not yet freed; uniqueness is this function's contract.
-    listed.then(|| unsafe { &mut *handle.cast::<Snapshot<M>>() })
+static REGISTRY: Mutex<Registry> = Mutex::new(Registry { made: 0, live: BTreeMap::new() });
+
+fn registry() -> MutexGuard<'static, Registry> {
+    // A panic under the lock cannot leave a snapshot half-changed: the closures run under it replace one
+    // whole, restore from it or read it.
+    REGISTRY.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
-/// Frees a snapshot made by [`hand_out`]; `false` (and nothing freed) for any other pointer.
-///
-/// # Safety
-/// No reference obtained from [`find`] for `handle` is in use.
-pub(crate) unsafe fn free<M: Model>(handle: *mut c_void, guid: &str) -> bool {
-    let mut live = live();
-    if !live.get(&(handle as usize)).is_some_and(|g| g == guid) {
+/// The handle of the `made`-th state: distinct for every `made` (an odd multiplier is a bijection), never
+/// NULL, and salted with the address of a static of this binary so that the handles of two FMUs' binaries
+/// in one process differ.
+fn handle_of(made: u64) -> usize {
+    static SALT: u8 = 0;
+    let salt = (&SALT as *const u8 as usize as u64).rotate_left(29);
+    let handle = (made.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ salt) as usize;
+    if handle == 0 {
+        1
+    } else {
+        handle
+    }
+}
+
+/// Keeps the snapshot and gives the importer a new handle for it; `owner` is the component that made it.
+pub(crate) fn hand_out<T: Any + Send>(owner: usize, snapshot: T) -> *mut c_void {
+    let mut registry = registry();
+    let handle = loop {
+        registry.made += 1;
+        let handle = handle_of(registry.made);
+        // Only after 2^64 states could a number come round again; skipping a live one keeps them apart.
+        if !registry.live.contains_key(&handle) {
+            break handle;
+        }
+    };
+    registry.live.insert(handle, Entry { owner, snapshot: Box::new(snapshot) });
+    handle as *mut c_void
+}
+
+/// Runs `f` on the snapshot behind `handle`, under the registry's lock, if it is a live state of type
+/// `T`; `None` otherwise (NULL, freed, another type's, or no handle at all). `f` must not call back into
+/// the FMU or log (it would wait for the lock).
+pub(crate) fn with<T: Any, R>(handle: *mut c_void, f: impl FnOnce(&mut T) -> R) -> Option<R> {
+    let mut registry = registry();
+    let snapshot = registry.live.get_mut(&(handle as usize))?.snapshot.downcast_mut::<T>()?;
+    Some(f(snapshot))
+}
+
+/// Frees the state behind `handle` if it is a live one of type `T`; `false` (and nothing freed) otherwise.
+pub(crate) fn free<T: Any>(handle: *mut c_void) -> bool {
+    let mut registry = registry();
+    let key = handle as usize;
+    if !registry.live.get(&key).is_some_and(|entry| entry.snapshot.is::<T>()) {
         return false;
     }
-    live.remove(&(handle as usize));
-    // SAFETY: listed under this GUID, so a `Box<Snapshot<M>>` from `hand_out`, removed from LIVE above so
-    // it is freed once.
-    drop(unsafe { Box::from_raw(handle.cast::<Snapshot<M>>()) });
+    registry.live.remove(&key);
     true
+}
+
+/// Frees every state the component at `owner` made: called when it is freed.
+pub(crate) fn free_owned_by(owner: usize) {
+    registry().live.retain(|_, entry| entry.owner != owner);
 }

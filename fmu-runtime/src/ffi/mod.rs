@@ -10,7 +10,8 @@
 
 pub(crate) mod args;
 pub(crate) mod handles;
-mod panic;
+mod instances;
+pub(crate) mod panic;
 pub mod slot;
 
 pub use panic::install_panic_hook;

@@ -16,6 +16,12 @@ thread_local! {
     static PANIC_REPORT: RefCell<Option<String>> = const { RefCell::new(None) };
 }
 
+/// Runs `f`, turning a panic into its report: for the calls that have no instance yet (instantiation),
+/// whose panic `with_instance` cannot catch.
+pub(crate) fn catch<T>(f: impl FnOnce() -> T) -> Result<T, String> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(|payload| take_report(payload.as_ref()))
+}
+
 /// The report the panic hook left for the panic just caught, else the payload's text.
 pub(crate) fn take_report(payload: &(dyn std::any::Any + Send)) -> String {
     PANIC_REPORT.with(|r| r.borrow_mut().take()).unwrap_or_else(|| panic_text(payload))

@@ -1,23 +1,38 @@
 //! What a component pointer (fmi2Component) points to: the `Slot`, holding the instance and what guards
-//! it while a call runs on it, and `with_instance`, which runs one call of any standard on it: the
-//! overlap guard, the state table's verdict, `catch_unwind` (a panic becomes a Fatal status and a log
+//! it while a call runs on it, and `with_instance`, which runs one call of any standard on it: the tag
+//! check, the claim, the state table's verdict, `catch_unwind` (a panic becomes a Fatal status and a log
 //! line, never an abort of the host), the outcome logged under the call's name.
 //!
-//! A call that arrives while another runs on the same instance (from the logger callback, or from a
-//! second thread) is refused without touching the instance: always from the logger callback; from a
-//! second thread nearly always, since the guard is a load and a store, not an atomic claim (issue 24).
-//! The registry of live instances that would let fmi2FreeInstance refuse a stale pointer belongs here.
+//! What this protects (issue 24; docs/reliability.md, "The C boundary"):
+//! - A pointer that is not a live slot of this model in this binary, but points to readable memory (a
+//!   component of another model or another FMU, a foreign object): refused by the tag, with fmi2Error and
+//!   no message (there is no logger to tell), and nothing written. NULL likewise.
+//! - Two calls on one instance at once (from the logger callback, or from a second thread, which FMI
+//!   forbids): the first one claims the slot by an atomic compare-exchange, so exactly one runs; the other
+//!   is refused with a message naming both calls, logged through the registry's copy of the logger
+//!   (instances.rs): after its claim failed it never reads the slot again.
+//! - fmi2FreeInstance twice, on a pointer never handed out, through another model's functions, or while
+//!   a call runs on the instance: only a listed instance that its free can claim is freed (instances.rs).
+//!
+//! What it cannot protect: a call on an instance after fmi2FreeInstance returned (or racing with it:
+//! the FMU cannot know the memory is gone; the tag is cleared before the memory is freed, so such a call is
+//! refused until the memory is reused, but reading it is already undefined), a pointer to unreadable or
+//! too short memory, and a free of a stale pointer whose memory now holds a new instance of this model
+//! (the address is all the FMU is given, so that free frees the new instance).
 
+use super::handles;
+use super::instances::{self, Retired};
 use super::panic::take_report;
-use crate::core::log::{Logger, Sink};
+use crate::core::log::Sink;
 use crate::core::{error, Instance, Interface, Notice, Outcome, State, Status};
 use crate::model::Model;
-use std::cell::UnsafeCell;
+use std::any::TypeId;
+use std::cell::{Cell, UnsafeCell};
 use std::ffi::c_void;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
+use std::sync::atomic::{AtomicU8, Ordering};
 
-/// What the slot asks of a standard's function that takes an instance (fmi2/call.rs for FMI 2.0).
+/// What a standard's calls that take an instance implement (fmi2/call.rs for FMI 2.0).
 pub trait Call: Copy {
     /// A nonzero code for the call, kept in the slot while the call runs.
     fn code(self) -> u8;
@@ -31,22 +46,36 @@ pub trait Call: Copy {
     fn refusal_note(self) -> &'static str;
 }
 
+/// Marks memory as a slot of one type made by this binary: the address of a static of the binary (each
+/// FMU's binary has its own copy of this crate) and the slot's type (the model and the standard's sink).
+#[derive(Clone, Copy, PartialEq, Eq)]
+#[repr(C)]
+struct Tag {
+    binary: usize,
+    ty: TypeId,
+}
+
+static BINARY: u8 = 0;
+
+impl Tag {
+    #[inline(always)]
+    fn of<T: 'static>() -> Tag {
+        Tag { binary: &BINARY as *const u8 as usize, ty: TypeId::of::<T>() }
+    }
+}
+
+/// The memory behind a component pointer. `repr(C)`, so that the tag is at its start and is the only
+/// thing read of a pointer before it is known to be a slot.
+#[repr(C)]
 pub(crate) struct Slot<M: Model, S: Sink> {
-    /// The call running on this instance (its code, 0 for none). FMI allows one call at a time per
-    /// instance; a second one from the logger callback during the first is always refused, one from
-    /// another thread nearly always (a load and a store, not a lock: the host must serialize the calls
-    /// on an instance, this only catches it failing to, at no cost to every call).
-    busy_with: AtomicU8,
-    /// Set while such a refusal is being logged: a logger that answers every message with another call
-    /// gets one refusal message, not an endless recursion.
-    refusing: AtomicBool,
-    /// A copy of the instance's logger for those refusals (error messages ignore the debug settings), so
-    /// that a refused call never touches the busy instance.
-    logger: Logger<S>,
+    tag: Tag,
+    /// The code of the call running on this instance, 0 for none: claimed by a compare-exchange, given
+    /// back by a store when the call ends.
+    claim: AtomicU8,
     instance: UnsafeCell<Instance<M, S>>,
 }
 
-/// Marks the slot free again however the call ends.
+/// Gives the claim back however the call ends.
 struct SlotGuard<'a>(&'a AtomicU8);
 
 impl Drop for SlotGuard<'_> {
@@ -56,66 +85,101 @@ impl Drop for SlotGuard<'_> {
     }
 }
 
-/// A new instance's slot, as the component pointer handed to the importer. Inlined into each standard's
-/// instantiate, where the slot was built before this file existed.
+/// A new instance's slot, as the component pointer handed to the importer, listed as live. Inlined
+/// into each standard's instantiate.
 #[inline]
-pub(crate) fn into_component<M: Model, S: Sink>(instance: Instance<M, S>) -> *mut c_void {
-    let slot = Slot {
-        busy_with: AtomicU8::new(0),
-        refusing: AtomicBool::new(false),
-        logger: instance.logger.clone(),
-        instance: UnsafeCell::new(instance),
-    };
-    Box::into_raw(Box::new(slot)).cast()
+pub(crate) fn into_component<M: Model, S: Sink + 'static>(instance: Instance<M, S>) -> *mut c_void {
+    let logger = instance.logger.clone();
+    let slot = Slot { tag: Tag::of::<Slot<M, S>>(), claim: AtomicU8::new(0), instance: UnsafeCell::new(instance) };
+    let c = Box::into_raw(Box::new(slot));
+    instances::register(c as usize, TypeId::of::<Slot<M, S>>(), logger);
+    c.cast()
 }
 
-/// Enters a slot for one call; `None` (with the refusal logged) if another call is running on it.
+/// The slot behind `c` if it carries this type's tag; `None` for NULL, a misaligned pointer, or memory
+/// with another tag.
 ///
 /// # Safety
-/// `c` is NULL or a slot of model `M` made by [`into_component`] and not yet freed.
+/// `c` is NULL, or points to memory readable for the size of a [`Tag`] and aligned as a slot, which is a
+/// slot if it carries the tag of one: a live slot made by [`into_component`] or memory not made by it
+/// (never a slot freed meanwhile: see this file's header).
 #[inline(always)]
-unsafe fn enter<'a, M: Model, S: Sink, C: Call>(c: *mut c_void, call: C) -> Option<(&'a Slot<M, S>, SlotGuard<'a>)> {
-    // SAFETY: as this function's contract; only the slot's atomics and logger copy are touched here.
-    let slot = unsafe { (c as *const Slot<M, S>).as_ref() }?;
-    let other = slot.busy_with.load(Ordering::Acquire);
-    if other != 0 {
-        refuse_overlap(slot, call, other);
+unsafe fn tagged<'a, M: Model, S: Sink + 'static>(c: *mut c_void) -> Option<&'a Slot<M, S>> {
+    if c.is_null() || (c as usize) % std::mem::align_of::<Slot<M, S>>() != 0 {
         return None;
     }
-    slot.busy_with.store(call.code(), Ordering::Release);
-    Some((slot, SlotGuard(&slot.busy_with)))
+    // SAFETY: readable for a tag (this function's contract); every bit pattern of two words is a Tag's.
+    let tag = unsafe { c.cast::<Tag>().read() };
+    // SAFETY: the tag says it is one of our slots of this type, which this function's contract makes live.
+    (tag == Tag::of::<Slot<M, S>>()).then(|| unsafe { &*c.cast::<Slot<M, S>>() })
 }
 
-/// Logs the refusal of a call that overlaps another (once, see `Slot::refusing`); off the hot path.
+/// Enters a slot for one call: the tag, then the claim. `None` if `c` is no slot of this type, or (with
+/// the refusal logged) if another call holds the claim.
+///
+/// # Safety
+/// As [`tagged`].
+#[inline(always)]
+unsafe fn enter<'a, M: Model, S: Sink + 'static, C: Call>(
+    c: *mut c_void,
+    call: C,
+) -> Option<(&'a Slot<M, S>, SlotGuard<'a>)> {
+    // SAFETY: as this function's contract.
+    let slot = unsafe { tagged::<M, S>(c) }?;
+    match slot.claim.compare_exchange(0, call.code(), Ordering::Acquire, Ordering::Relaxed) {
+        Ok(_) => Some((slot, SlotGuard(&slot.claim))),
+        Err(other) => {
+            refuse_overlap(c as usize, call, other);
+            None
+        }
+    }
+}
+
+thread_local! {
+    /// Set while this thread logs a refusal: a logger that answers every message with another call on
+    /// the instance gets one refusal message, not an endless recursion. Per thread, so that refusals on
+    /// other threads are each logged.
+    static REFUSING: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Logs the refusal of a call that overlaps another, through the registry (the slot is not read: it may
+/// be freed as soon as the other call ends); off the hot path.
 #[cold]
 #[inline(never)]
-fn refuse_overlap<M: Model, S: Sink, C: Call>(slot: &Slot<M, S>, call: C, other: u8) {
-    if !slot.refusing.swap(true, Ordering::AcqRel) {
+fn refuse_overlap<C: Call>(address: usize, call: C, other: u8) {
+    if REFUSING.try_with(|r| r.replace(true)).unwrap_or(true) {
+        return;
+    }
+    // `None`: the instance was freed since (the claim was its free's); there is no one left to tell.
+    if let Some(report) = instances::reporter(address) {
         let other = C::name_of_code(other).unwrap_or_else(|| "another call".to_string());
         let message = format!(
             "{}: refused while {other} is running on this instance (a call from inside the logger callback, or from a second thread)",
             call.name()
         );
-        slot.logger.log(Status::Error, &message);
-        slot.refusing.store(false, Ordering::Release);
+        report.report(Status::Error, &message);
     }
+    let _ = REFUSING.try_with(|r| r.set(false));
 }
 
-/// Runs one call on an instance: the overlap guard, the state check, the call itself, logging of its
+/// Runs one call on an instance: the tag, the claim, the state check, the call itself, logging of its
 /// outcome. Inlined into every C function, so the state check is one table lookup and the call's body is
-/// not behind a pointer. A NULL component is refused with Error (there is no logger to tell).
+/// not behind a pointer. A component that is not a slot of this model is refused with Error (there is no
+/// logger to tell).
 ///
 /// # Safety
-/// `c` is NULL or a slot of model `M` made by [`into_component`] and not yet freed.
+/// `c` is NULL, or points to readable memory aligned as a slot and at least as large as its tag, which
+/// is either a live component of this model made by [`into_component`] or not made by it at all (a
+/// component whose fmi2FreeInstance has returned or is running is neither).
 #[inline(always)]
-pub(crate) unsafe fn with_instance<M: Model, S: Sink, C: Call>(
+pub(crate) unsafe fn with_instance<M: Model, S: Sink + 'static, C: Call>(
     c: *mut c_void,
     call: C,
     body: impl FnOnce(&mut Instance<M, S>) -> Outcome,
 ) -> Status {
     // SAFETY: as this function's contract.
     let Some((slot, _guard)) = (unsafe { enter::<M, S, C>(c, call) }) else { return Status::Error };
-    // SAFETY: `enter` admitted this call alone (a call arriving meanwhile is refused before it reaches
+    // SAFETY: the claim admits one call at a time (a call arriving meanwhile is refused without reading
     // the instance), so this is the only reference to the instance while `body` runs.
     let instance = unsafe { &mut *slot.instance.get() };
     let state = instance.state;
@@ -137,27 +201,43 @@ pub(crate) unsafe fn with_instance<M: Model, S: Sink, C: Call>(
 /// Logs a call's notice under the function's name and returns its status; out of line, off the hot path.
 #[cold]
 #[inline(never)]
-fn refused<S: Sink, C: Call>(logger: &Logger<S>, call: C, notice: Notice) -> Status {
+fn refused<S: Sink, C: Call>(logger: &crate::core::log::Logger<S>, call: C, notice: Notice) -> Status {
     let (status, message) = notice.into_parts();
     logger.log(status, &format!("{}: {message}", call.name()));
     status
 }
 
-/// Frees an instance's slot, if the state table allows `call` (its free function) there; a call running
-/// on it meanwhile makes this a refusal instead.
+/// Frees an instance's slot and the FMU states it made, if it is a live slot of this model, no call
+/// runs on it and the state table allows `call` (its free function) there. A call running on it makes
+/// this a logged refusal; anything else that is not a live slot of this model is left alone.
 ///
 /// # Safety
-/// `c` is NULL or a slot of model `M` made by [`into_component`] and not yet freed.
-pub(crate) unsafe fn free<M: Model, S: Sink, C: Call>(c: *mut c_void, call: C) {
-    // SAFETY: as this function's contract.
-    let Some((slot, guard)) = (unsafe { enter::<M, S, C>(c, call) }) else { return };
-    // SAFETY: `enter` admitted this call alone.
-    let instance = unsafe { &*slot.instance.get() };
-    if !call.is_allowed(instance.interface, instance.state) {
-        return;
+/// `c` is any pointer: it is read only if the registry lists it as a live slot of this model.
+pub(crate) unsafe fn free<M: Model, S: Sink + 'static, C: Call>(c: *mut c_void, call: C) {
+    let claim = || {
+        // SAFETY: listed as a live slot of this type (`retire` checked it under its lock, which every free
+        // takes, so it stays live until the lock is let go).
+        let slot = unsafe { &*c.cast::<Slot<M, S>>() };
+        slot.claim.compare_exchange(0, call.code(), Ordering::Acquire, Ordering::Relaxed)?;
+        // SAFETY: claimed, so no other call has the instance.
+        let instance = unsafe { &*slot.instance.get() };
+        if call.is_allowed(instance.interface, instance.state) {
+            Ok(())
+        } else {
+            slot.claim.store(0, Ordering::Release);
+            Err(0)
+        }
+    };
+    match instances::retire(c as usize, TypeId::of::<Slot<M, S>>(), claim) {
+        Retired::Yes => {}
+        Retired::Refused(0) | Retired::NotLive => return,
+        Retired::Refused(other) => return refuse_overlap(c as usize, call, other),
     }
-    // The slot's memory goes with it: the guard must not touch it afterwards.
-    std::mem::forget(guard);
-    // SAFETY: made by `into_component` as a `Box<Slot<M, S>>`, not yet freed (this function's contract).
-    let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(c.cast::<Slot<M, S>>()) })));
+    handles::free_owned_by(c as usize);
+    let slot = c.cast::<Slot<M, S>>();
+    // SAFETY: retired, so no call can reach the slot any more; a stale call that reads the tag before the
+    // memory is reused finds it cleared.
+    unsafe { std::ptr::addr_of_mut!((*slot).tag).write(Tag { binary: 0, ty: TypeId::of::<()>() }) };
+    // SAFETY: made by `into_component` as a `Box<Slot<M, S>>`, and retired above, so freed once.
+    let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(slot) })));
 }

@@ -9,12 +9,12 @@ use super::call::Call;
 use super::logger::{log_without_instance, Callback};
 use super::types::*;
 use crate::core::log::Logger;
-use crate::core::{error, Instance, Interface, Outcome};
-use crate::ffi::args::{null, slice};
+use crate::core::{error, Instance, Interface, Outcome, Status};
+use crate::ffi::args::{null, reference, slice};
+use crate::ffi::panic::catch;
 use crate::ffi::slot;
 use crate::model::Model;
 use std::ffi::{c_char, c_int, CStr};
-use std::panic::catch_unwind;
 
 /// An FMI 2.0 instance: the core's, logging through the importer's callback.
 pub(crate) type Fmi2Instance<M> = Instance<M, Callback>;
@@ -56,15 +56,16 @@ pub unsafe fn instantiate<M: Model>(
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract: every pointer is NULL or valid as the
+    // standard defines it (the strings NUL-terminated, the callback struct readable).
     unsafe {
-        let Some(functions) = functions.as_ref() else { return std::ptr::null_mut() };
+        // Without the callbacks there is no one to tell why: NULL (or a misaligned pointer) is refused silently.
+        let Ok(functions) = reference(functions, "functions") else { return std::ptr::null_mut() };
         let name = if instance_name.is_null() { c"" } else { CStr::from_ptr(instance_name) };
-        let result = catch_unwind(|| {
+        let result = catch(|| {
             let expected = crate::description::guid_of::<M>();
             let refuse = |why: String| {
-                log_without_instance(functions, name, &format!("fmi2Instantiate: {why}"));
+                log_without_instance(functions, name, Status::Error, &format!("fmi2Instantiate: {why}"));
                 std::ptr::null_mut()
             };
             if name.to_bytes().iter().all(u8::is_ascii_whitespace) {
@@ -88,7 +89,19 @@ pub unsafe fn instantiate<M: Model>(
             let logger = Logger::new(Callback::new(functions, name), logging_on != fmi2False);
             slot::into_component(Instance::<M, Callback>::new(logger, interface, guid.into_owned()))
         });
-        result.unwrap_or(std::ptr::null_mut())
+        result.unwrap_or_else(|report| {
+            // A panic (in the model's description, say) is told like any refusal, as Fatal; a panic of
+            // the logging itself is caught too, and then nothing is told.
+            let _ = catch(|| {
+                log_without_instance(
+                    functions,
+                    name,
+                    Status::Fatal,
+                    &format!("fmi2Instantiate: internal error: {report}"),
+                )
+            });
+            std::ptr::null_mut()
+        })
     }
 }
 
@@ -114,7 +127,7 @@ pub unsafe fn set_debug_logging<M: Model>(
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
         with_instance::<M>(c, Call::SetDebugLogging, |inst| {
-            let names = slice(categories, n).ok_or_else(|| null("categories[]"))?;
+            let names = slice(categories, n, "categories[]")?;
             let names = names
                 .iter()
                 .map(|&p| if p.is_null() { Err(null("a category")) } else { Ok(CStr::from_ptr(p).to_string_lossy()) })

@@ -7,9 +7,16 @@
 /// Exports the FMI 2.0 API of one model, co-simulation and model exchange, under the standard's function
 /// names, and the binary's own description (`syncfmuModelDescription`, `syncfmuDocumentation`) for the
 /// packager. Use it once, in the model's cdylib, behind the crate's `fmi-export` feature.
+///
+/// Refuses to compile without `panic = "unwind"`: with `panic = "abort"` every `catch_unwind` of the
+/// runtime does nothing, and a model's panic would abort the host instead of answering fmi2Fatal.
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {
+        #[cfg(panic = "abort")]
+        compile_error!(
+            "export_fmi2!: this FMU must be built with panic = \"unwind\": the runtime turns a model's panic into fmi2Fatal with catch_unwind, which panic = \"abort\" disables (the host would be killed instead); set panic = \"unwind\" in the profile that builds the cdylib"
+        );
         #[allow(non_snake_case, clippy::missing_safety_doc)]
         #[deny(unsafe_op_in_unsafe_fn)]
         pub mod fmi2_exports {

@@ -2,26 +2,45 @@
 //! and its byte format are core/snapshot.rs's, the handles the importer holds ffi/handles.rs's.
 
 use super::call::Call;
-use super::common::{with_instance, Fmi2Instance};
+use super::common::with_instance;
 use super::state_machine::can_be_in;
 use super::types::*;
 use crate::core::snapshot::Snapshot;
-use crate::core::{error, Notice};
-use crate::ffi::args::{null, out, slice, slice_mut};
+use crate::core::{error, Notice, Outcome};
+use crate::ffi::args::{null, out, slice, slice_mut, Writer};
 use crate::ffi::handles;
 use crate::model::Model;
 
-/// The snapshot behind an FMU state pointer, if an instance of this model made it.
-///
-/// # Safety
-/// No other reference to the same snapshot is in use while the result is.
-unsafe fn snapshot<'a, M: Model>(inst: &Fmi2Instance<M>, state: fmi2FMUstate) -> Result<&'a mut Snapshot<M>, Notice> {
+/// Runs `f` on the snapshot behind an FMU state handle if an instance of this model made it, under the
+/// registry's lock (ffi/handles.rs: another thread's call on the same state waits). Keyed by the
+/// snapshot's type, which fixes its GUID: every instance of a model in one binary has the same one.
+fn with_snapshot<M: Model, R>(state: fmi2FMUstate, f: impl FnOnce(&mut Snapshot<M>) -> R) -> Result<R, Notice> {
     if state.is_null() {
         return Err(null("FMUstate"));
     }
+    handles::with::<Snapshot<M>, _>(state, f).ok_or_else(not_ours)
+}
+
+#[cold]
+fn not_ours() -> Notice {
+    error("FMUstate was not made by an instance of this FMU, or was freed")
+}
+
+/// Hands out `fresh` as a new state made by the component `c`, or puts it in place of the state `*state`
+/// names: fmi2GetFMUstate and fmi2DeSerializeFMUstate.
+///
+/// # Safety
+/// No slice of another argument is used from this call on (`state` may point into one).
+unsafe fn store<M: Model>(c: fmi2Component, state: &Writer<fmi2FMUstate>, fresh: Snapshot<M>) -> Outcome {
     // SAFETY: as this function's contract.
-    unsafe { handles::find::<M>(state, &inst.guid) }
-        .ok_or_else(|| error("FMUstate was not made by an instance of this FMU, or was freed"))
+    let current = unsafe { state.read() };
+    if current.is_null() {
+        // SAFETY: as this function's contract.
+        unsafe { state.write(handles::hand_out(c as usize, fresh)) };
+        Ok(())
+    } else {
+        with_snapshot(current, |snapshot| *snapshot = fresh)
+    }
 }
 
 /// # Safety
@@ -32,14 +51,8 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
         with_instance::<M>(c, Call::GetFMUstate, |inst| {
-            let state = out(state, "FMUstate")?;
-            let fresh = Snapshot::of(inst);
-            if state.is_null() {
-                *state = handles::hand_out(fresh);
-            } else {
-                *snapshot(inst, *state)? = fresh;
-            }
-            Ok(())
+            let state = Writer::new(state, "FMUstate")?;
+            store(c, &state, Snapshot::of(inst))
         })
     }
 }
@@ -52,15 +65,16 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
         with_instance::<M>(c, Call::SetFMUstate, |inst| {
-            let snapshot = snapshot(inst, state)?;
-            if !can_be_in(inst.interface, snapshot.state) {
-                return Err(error(format!(
-                    "FMUstate is in state {:?}, which a {:?} instance cannot be in",
-                    snapshot.state, inst.interface
-                )));
-            }
-            snapshot.restore_into(inst);
-            Ok(())
+            with_snapshot(state, |snapshot| {
+                if !can_be_in(inst.interface, snapshot.state) {
+                    return Err(error(format!(
+                        "FMUstate is in state {:?}, which a {:?} instance cannot be in",
+                        snapshot.state, inst.interface
+                    )));
+                }
+                snapshot.restore_into(inst);
+                Ok(())
+            })?
         })
     }
 }
@@ -72,13 +86,17 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
     // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
-        with_instance::<M>(c, Call::FreeFMUstate, |inst| {
-            let Some(state) = state.as_mut() else { return Ok(()) };
+        with_instance::<M>(c, Call::FreeFMUstate, |_| {
+            // NULL, or a pointer to NULL: nothing to free (§2.1.8).
             if state.is_null() {
                 return Ok(());
             }
-            if !handles::free::<M>(*state, &inst.guid) {
-                return Err(error("FMUstate was not made by an instance of this FMU, or was freed"));
+            let state = out(state, "FMUstate")?;
+            if state.is_null() {
+                return Ok(());
+            }
+            if !handles::free::<Snapshot<M>>(*state) {
+                return Err(not_ours());
             }
             *state = std::ptr::null_mut();
             Ok(())
@@ -97,8 +115,8 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
-        with_instance::<M>(c, Call::SerializedFMUstateSize, |inst| {
-            *out(size, "size")? = snapshot(inst, state)?.serialized_size();
+        with_instance::<M>(c, Call::SerializedFMUstateSize, |_| {
+            *out(size, "size")? = with_snapshot::<M, _>(state, |snapshot| snapshot.serialized_size())?;
             Ok(())
         })
     }
@@ -116,12 +134,12 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
-        with_instance::<M>(c, Call::SerializeFMUstate, |inst| {
-            let blob = snapshot(inst, state)?.serialize();
+        with_instance::<M>(c, Call::SerializeFMUstate, |_| {
+            let blob = with_snapshot::<M, _>(state, |snapshot| snapshot.serialize())?;
             if size != blob.len() {
                 return Err(error(format!("size = {size}, the serialized state takes {} bytes", blob.len())));
             }
-            let target = slice_mut(bytes as *mut u8, size).ok_or_else(|| null("serializedState"))?;
+            let target = slice_mut(bytes as *mut u8, size, "serializedState")?;
             target.copy_from_slice(&blob);
             Ok(())
         })
@@ -141,15 +159,11 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
         with_instance::<M>(c, Call::DeSerializeFMUstate, |inst| {
-            let state = out(state, "FMUstate")?;
-            let blob = slice(bytes as *const u8, size).ok_or_else(|| null("serializedState"))?;
+            // A writer: the state pointer may point into the blob, which is read to the end first.
+            let state = Writer::new(state, "FMUstate")?;
+            let blob = slice(bytes as *const u8, size, "serializedState")?;
             let fresh = Snapshot::<M>::deserialize(blob, &inst.guid)?;
-            if state.is_null() {
-                *state = handles::hand_out(fresh);
-            } else {
-                *snapshot(inst, *state)? = fresh;
-            }
-            Ok(())
+            store(c, &state, fresh)
         })
     }
 }

@@ -47,6 +47,6 @@ impl Sink for Callback {
 }
 
 /// Logs through a callback struct before an instance exists (a failed fmi2Instantiate).
-pub fn log_without_instance(functions: &fmi2CallbackFunctions, instance_name: &CStr, message: &str) {
-    Logger::new(Callback::new(functions, instance_name), false).log(Status::Error, message);
+pub fn log_without_instance(functions: &fmi2CallbackFunctions, instance_name: &CStr, status: Status, message: &str) {
+    Logger::new(Callback::new(functions, instance_name), false).log(status, message);
 }

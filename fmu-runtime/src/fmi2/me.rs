@@ -7,7 +7,7 @@ use super::call::Call;
 use super::common::with_instance;
 use super::types::*;
 use crate::core::continuous::EventInfo;
-use crate::ffi::args::{null, out, slice, slice_mut};
+use crate::ffi::args::{out, slice, slice_mut, Writer};
 use crate::model::Model;
 
 fn boolean(b: bool) -> fmi2Boolean {
@@ -47,7 +47,7 @@ pub unsafe fn set_continuous_states<M: Model>(c: fmi2Component, x: *const fmi2Re
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
         with_instance::<M>(c, Call::SetContinuousStates, |inst| {
-            let x = slice(x, nx).ok_or_else(|| null("x[]"))?;
+            let x = slice(x, nx, "x[]")?;
             inst.set_continuous_states(x)
         })
     }
@@ -61,7 +61,7 @@ pub unsafe fn get_continuous_states<M: Model>(c: fmi2Component, x: *mut fmi2Real
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
         with_instance::<M>(c, Call::GetContinuousStates, |inst| {
-            let x = slice_mut(x, nx).ok_or_else(|| null("x[]"))?;
+            let x = slice_mut(x, nx, "x[]")?;
             inst.get_continuous_states(x)
         })
     }
@@ -75,7 +75,7 @@ pub unsafe fn get_derivatives<M: Model>(c: fmi2Component, dx: *mut fmi2Real, nx:
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
         with_instance::<M>(c, Call::GetDerivatives, |inst| {
-            let dx = slice_mut(dx, nx).ok_or_else(|| null("derivatives[]"))?;
+            let dx = slice_mut(dx, nx, "derivatives[]")?;
             inst.get_derivatives(dx)
         })
     }
@@ -89,7 +89,7 @@ pub unsafe fn get_event_indicators<M: Model>(c: fmi2Component, indicators: *mut 
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
         with_instance::<M>(c, Call::GetEventIndicators, |inst| {
-            let indicators = slice_mut(indicators, ni).ok_or_else(|| null("eventIndicators[]"))?;
+            let indicators = slice_mut(indicators, ni, "eventIndicators[]")?;
             inst.get_event_indicators(indicators)
         })
     }
@@ -107,7 +107,7 @@ pub unsafe fn get_nominals_of_continuous_states<M: Model>(
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
         with_instance::<M>(c, Call::GetNominalsOfContinuousStates, |inst| {
-            let nominals = slice_mut(nominals, nx).ok_or_else(|| null("x_nominal[]"))?;
+            let nominals = slice_mut(nominals, nx, "x_nominal[]")?;
             inst.get_nominals(nominals)
         })
     }
@@ -126,11 +126,12 @@ pub unsafe fn completed_integrator_step<M: Model>(
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
         with_instance::<M>(c, Call::CompletedIntegratorStep, |inst| {
-            let enter = out(enter_event_mode, "enterEventMode")?;
-            let terminate = out(terminate_simulation, "terminateSimulation")?;
+            // Writers, not references: an importer may pass one flag for both.
+            let enter = Writer::new(enter_event_mode, "enterEventMode")?;
+            let terminate = Writer::new(terminate_simulation, "terminateSimulation")?;
             let end = inst.completed_integrator_step()?;
-            *enter = boolean(end.enter_event_mode);
-            *terminate = boolean(end.terminate_simulation);
+            enter.write(boolean(end.enter_event_mode));
+            terminate.write(boolean(end.terminate_simulation));
             Ok(())
         })
     }

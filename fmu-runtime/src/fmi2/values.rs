@@ -2,11 +2,12 @@
 //! both interfaces. The hot path of a co-simulation (set inputs, step, get outputs) runs through here.
 
 use super::call::Call;
-use super::common::with_instance;
+use super::common::{with_instance, Fmi2Instance};
 use super::types::*;
-use crate::core::error;
-use crate::ffi::args::{null, slice, slice_mut};
+use crate::core::{error, Outcome};
+use crate::ffi::args::{overlaps, slice, slice_mut};
 use crate::model::{Model, Type};
+use std::borrow::Cow;
 
 /// The body of every fmi2Get{Real,Integer,Boolean}. Inlined into each (as `with_instance` is): the call,
 /// the type and the conversion are then constants there, and no codegen unit boundary of the model's
@@ -28,11 +29,37 @@ unsafe fn get<M: Model, T>(
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
         with_instance::<M>(c, call, |inst| {
-            let vrs = slice(vr, n).ok_or_else(|| null("vr[]"))?;
-            let out = slice_mut(value, n).ok_or_else(|| null("value[]"))?;
+            if overlaps(vr, n, value, n) {
+                return get_over_references(inst, ty, vr, n, value, convert);
+            }
+            let vrs = slice(vr, n, "vr[]")?;
+            let out = slice_mut(value, n, "value[]")?;
             inst.get(ty, vrs, out, convert)
         })
     }
+}
+
+/// [`get`] with the values to be written over the value references (one buffer passed twice): the
+/// references are copied first, so that no `&[u32]` and `&mut [T]` share memory and each reference is
+/// read before any value overwrites it. Off the hot path.
+///
+/// # Safety
+/// As [`get`].
+#[cold]
+#[inline(never)]
+unsafe fn get_over_references<M: Model, T>(
+    inst: &mut Fmi2Instance<M>,
+    ty: Type,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut T,
+    convert: impl Fn(f64) -> T,
+) -> Outcome {
+    // SAFETY: as this function's contract; the slice of the references is not used after the copy.
+    let vrs = unsafe { slice(vr, n, "vr[]")? }.to_vec();
+    // SAFETY: as this function's contract, and no other slice of this memory is in use any more.
+    let out = unsafe { slice_mut(value, n, "value[]")? };
+    inst.get(ty, &vrs, out, convert)
 }
 
 /// The body of every fmi2Set{Real,Integer,Boolean}, inlined into each as [`get`] is.
@@ -53,9 +80,9 @@ unsafe fn set<M: Model, T: Copy>(
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
         with_instance::<M>(c, call, |inst| {
-            let vrs = slice(vr, n).ok_or_else(|| null("vr[]"))?;
+            let vrs = slice(vr, n, "vr[]")?;
             // As long as vrs (both are n): the compiler drops the bounds check of values[i], i < vrs.len().
-            let values = &slice(value, n).ok_or_else(|| null("value[]"))?[..vrs.len()];
+            let values = &slice(value, n, "value[]")?[..vrs.len()];
             inst.set(ty, vrs, |i| convert(values[i]))
         })
     }
@@ -118,8 +145,9 @@ pub unsafe fn get_string<M: Model>(
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
         with_instance::<M>(c, Call::GetString, |_| {
-            let vrs = slice(vr, n).ok_or_else(|| null("vr[]"))?;
-            slice_mut(value, n).ok_or_else(|| null("value[]"))?;
+            let vrs = slice(vr, n, "vr[]")?;
+            // Checked, never written: a shared slice, which may overlap vr[].
+            slice(value as *const fmi2String, n, "value[]")?;
             match vrs.first() {
                 Some(vr) => Err(error(format!("value reference {vr}: this model has no String variables"))),
                 None => Ok(()),
@@ -183,8 +211,8 @@ pub unsafe fn set_string<M: Model>(
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
         with_instance::<M>(c, Call::SetString, |_| {
-            let vrs = slice(vr, n).ok_or_else(|| null("vr[]"))?;
-            slice(value, n).ok_or_else(|| null("value[]"))?;
+            let vrs = slice(vr, n, "vr[]")?;
+            slice(value, n, "value[]")?;
             match vrs.first() {
                 Some(vr) => Err(error(format!("value reference {vr}: this model has no String variables"))),
                 None => Ok(()),
@@ -209,11 +237,27 @@ pub unsafe fn get_directional_derivative<M: Model>(
     // this model, and every other pointer is NULL or valid for the length the standard gives it.
     unsafe {
         with_instance::<M>(c, Call::GetDirectionalDerivative, |inst| {
-            let unknowns = slice(unknown, n_unknown).ok_or_else(|| null("vUnknown_ref[]"))?;
-            let knowns = slice(known, n_known).ok_or_else(|| null("vKnown_ref[]"))?;
-            let dv_known = slice(dv_known, n_known).ok_or_else(|| null("dvKnown[]"))?;
-            let dv_unknown = slice_mut(dv_unknown, n_unknown).ok_or_else(|| null("dvUnknown[]"))?;
-            inst.directional_derivative(unknowns, knowns, dv_known, dv_unknown)
+            // An input array that shares memory with dvUnknown (dvKnown in place, say) is copied before
+            // the output slice is made, and so read as it was on entry.
+            let unknowns = copied_if(
+                slice(unknown, n_unknown, "vUnknown_ref[]")?,
+                overlaps(unknown, n_unknown, dv_unknown, n_unknown),
+            );
+            let knowns =
+                copied_if(slice(known, n_known, "vKnown_ref[]")?, overlaps(known, n_known, dv_unknown, n_unknown));
+            let seed =
+                copied_if(slice(dv_known, n_known, "dvKnown[]")?, overlaps(dv_known, n_known, dv_unknown, n_unknown));
+            let dv_unknown = slice_mut(dv_unknown, n_unknown, "dvUnknown[]")?;
+            inst.directional_derivative(&unknowns, &knowns, &seed, dv_unknown)
         })
+    }
+}
+
+/// The slice itself, or a copy of it where it shares memory with an output.
+fn copied_if<T: Clone>(s: &[T], copy: bool) -> Cow<'_, [T]> {
+    if copy {
+        Cow::Owned(s.to_vec())
+    } else {
+        Cow::Borrowed(s)
     }
 }

@@ -298,9 +298,17 @@ impl<M: Model> Harness<M> {
     }
 }
 
+impl<M: Model> Harness<M> {
+    /// fmi2FreeInstance now; the log stays until the harness is dropped (a call still running on another
+    /// thread may log into it), and the drop frees nothing more.
+    pub fn free_instance(&mut self) {
+        unsafe { ffi::free_instance::<M>(std::mem::replace(&mut self.component, std::ptr::null_mut())) };
+    }
+}
+
 impl<M: Model> Drop for Harness<M> {
     fn drop(&mut self) {
-        unsafe { ffi::free_instance::<M>(self.component) };
+        self.free_instance();
     }
 }
 
