@@ -14,7 +14,7 @@
 //! |---|---|---|
 //! | [`model`] | what models write against: [`Model`], [`Variable`], the `variables!` table, [`Values`], the compiled rules (phases, not states) | std only |
 //! | [`core`] | standard-independent: [`Status`](core::Status) and [`Notice`](core::Notice), one [`State`](core::State) superset, logging as a [`Sink`](core::log::Sink) trait, the [`Instance`](core::Instance) with every call's behaviour and the one checked evaluation of both interfaces, step, model exchange's calls, directional derivatives, snapshots and their byte format | model |
-//! | [`ffi`] | standard-neutral unsafe helpers: the slot behind a component pointer, its guard and `catch_unwind`, the pointer checks of C arguments, the registry of FMU-state handles | core, model |
+//! | [`ffi`] | standard-neutral unsafe helpers and all that makes the C boundary sound: the slot behind a component pointer (its tag, its claim, `catch_unwind`), the registries of live instances and of FMU-state handles, the pointer checks of C arguments | core, model |
 //! | [`description`] | the GUID, a build's start values, modelDescription.xml (FMI 2.0), documentation/index.html | core, model |
 //! | [`fmi2`] | FMI 2.0: C types, the state tables (one per interface), the variadic logger, the C functions (common, co-simulation, model exchange), `export_fmi2!` | ffi, core, model, description |
 //! | `testing` (feature `testing`) | the test importer: drives a model through the C functions, records the log | fmi2, core, model, description |

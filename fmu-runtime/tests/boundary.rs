@@ -147,7 +147,7 @@ fn a_component_that_is_not_this_models_is_refused() {
     let c = foreign.as_mut_ptr() as fmi2Component;
     assert_eq!(unsafe { ffi::do_step::<Toy>(c, 0.0, 0.1, 0) }, fmi2Error);
     assert_eq!(unsafe { ffi::get_real::<Toy>(c, &vr(Var::X), 1, &mut x) }, fmi2Error);
-    unsafe { ffi::free_instance::<Toy>(c) };
+    ffi::free_instance::<Toy>(c);
     assert!(foreign.iter().all(|&w| w == 0), "the foreign memory was written");
     assert!(h.take_log().is_empty());
     assert_eq!(h.step(0.0, 0.1), fmi2OK);

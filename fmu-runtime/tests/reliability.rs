@@ -201,7 +201,7 @@ fn cancel_step_is_refused_and_explained() {
 #[test]
 fn free_instance_from_inside_the_logger_is_refused() {
     let h = ready();
-    h.on_log(|c, _| unsafe { ffi::free_instance::<Toy>(c) });
+    h.on_log(|c, _| ffi::free_instance::<Toy>(c));
     assert_eq!(h.set_real(&[vr(Var::Rate)], &[11.0]), fmi2Error);
     let log = h.take_log();
     assert!(log.iter().any(|l| l.message.starts_with("fmi2FreeInstance: refused while fmi2SetReal")), "{log:?}");

@@ -353,9 +353,9 @@ fn a_second_free_instance_is_harmless() {
     let mut h = ready();
     let c = h.component();
     h.free_instance();
-    unsafe { ffi::free_instance::<Toy>(c) };
+    ffi::free_instance::<Toy>(c);
     // A NULL component is no instance either.
-    unsafe { ffi::free_instance::<Toy>(std::ptr::null_mut()) };
+    ffi::free_instance::<Toy>(std::ptr::null_mut());
     let log = h.take_log();
     assert!(log.is_empty(), "{log:?}");
 }
@@ -403,7 +403,7 @@ fn free_instance_during_a_call_on_another_thread_is_refused() {
     let held = hold_calls(&h, Duration::ZERO);
     let holder = spawn_holder(c);
     held.inside.wait();
-    unsafe { ffi::free_instance::<Toy>(c as fmi2Component) };
+    ffi::free_instance::<Toy>(c as fmi2Component);
     held.release.wait();
     assert_eq!(holder.join().unwrap(), fmi2Error);
     let log = h.take_log();

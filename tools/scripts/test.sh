@@ -17,6 +17,9 @@ cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --all-features -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
 cargo test --release --workspace
+# The C boundary under AddressSanitizer (issue 24, docs/reliability.md): the nightly toolchain's build of the
+# runtime and models in target/sanitize, the runtime's threaded and bad-input tests and a fuzzer slice.
+tools/scripts/sanitize.sh
 cargo syncfmu describe --check
 cargo syncfmu package --out dist
 .venv/bin/python -m pytest tests

@@ -2,7 +2,7 @@
 //! receives becomes a slice, a reference or a raw writer here, or a notice naming the argument.
 //!
 //! Checked (issue 24, item 6): NULL (with n > 0), the alignment of the type, and that n values fit in
-//! memory (n * size_of::<T>() <= isize::MAX); each is refused with a message naming the argument, where
+//! memory (`n * size_of::<T>() <= isize::MAX`); each is refused with a message naming the argument, where
 //! making a slice of it would be undefined. What cannot be checked, and the caller guarantees: that the
 //! memory is valid for the n values and not changed by anyone else during the call.
 //!

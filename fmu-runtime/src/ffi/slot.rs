@@ -211,9 +211,8 @@ fn refused<S: Sink, C: Call>(logger: &crate::core::log::Logger<S>, call: C, noti
 /// runs on it and the state table allows `call` (its free function) there. A call running on it makes
 /// this a logged refusal; anything else that is not a live slot of this model is left alone.
 ///
-/// # Safety
-/// `c` is any pointer: it is read only if the registry lists it as a live slot of this model.
-pub(crate) unsafe fn free<M: Model, S: Sink + 'static, C: Call>(c: *mut c_void, call: C) {
+/// Safe for any pointer: `c` is read only if the registry lists it as a live slot of this model.
+pub(crate) fn free<M: Model, S: Sink + 'static, C: Call>(c: *mut c_void, call: C) {
     let claim = || {
         // SAFETY: listed as a live slot of this type (`retire` checked it under its lock, which every free
         // takes, so it stays live until the lock is let go).

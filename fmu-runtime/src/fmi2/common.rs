@@ -22,7 +22,8 @@ pub(crate) type Fmi2Instance<M> = Instance<M, Callback>;
 /// Runs one FMI 2.0 call on an instance ([`slot::with_instance`]) and answers in FMI 2.0's status type.
 ///
 /// # Safety
-/// `c` is NULL or a component of model `M` made by [`instantiate`] and not yet freed.
+/// `c` is a component as [the C functions' contract](crate::fmi2#the-c-functions-contract) says, and `body`
+/// relies on nothing more of the importer's arguments than that contract.
 #[inline(always)]
 pub(crate) unsafe fn with_instance<M: Model>(
     c: fmi2Component,
@@ -44,7 +45,8 @@ pub extern "C" fn get_version() -> *const c_char {
 }
 
 /// # Safety
-/// The arguments of fmi2Instantiate, as the standard defines them.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `instance_name`, `fmu_guid` and
+/// `_resource_location` strings; `functions` an input struct, its logger as the contract says.
 #[inline]
 pub unsafe fn instantiate<M: Model>(
     instance_name: fmi2String,
@@ -105,17 +107,16 @@ pub unsafe fn instantiate<M: Model>(
     }
 }
 
-/// # Safety
-/// `c` is NULL or an instance of this model not yet freed.
+/// fmi2FreeInstance: safe for any pointer, which is read only if it is a live instance of this model
+/// (ffi/instances.rs); anything else, a second free among them, is left alone.
 #[inline]
-pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
-    unsafe { slot::free::<M, Callback, Call>(c, Call::FreeInstance) }
+pub fn free_instance<M: Model>(c: fmi2Component) {
+    slot::free::<M, Callback, Call>(c, Call::FreeInstance)
 }
 
 /// # Safety
-/// Standard fmi2SetDebugLogging arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `categories` an input
+/// array of `n` strings.
 #[inline]
 pub unsafe fn set_debug_logging<M: Model>(
     c: fmi2Component,
@@ -123,8 +124,8 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::SetDebugLogging, |inst| {
             let names = slice(categories, n, "categories[]")?;
@@ -139,7 +140,7 @@ pub unsafe fn set_debug_logging<M: Model>(
 }
 
 /// # Safety
-/// Standard fmi2SetupExperiment arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component.
 #[inline]
 pub unsafe fn setup_experiment<M: Model>(
     c: fmi2Component,
@@ -149,8 +150,8 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_time_defined: fmi2Boolean,
     stop_time: fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::SetupExperiment, |inst| {
             let tolerance = (tolerance_defined != fmi2False).then_some(tolerance);
@@ -161,37 +162,37 @@ pub unsafe fn setup_experiment<M: Model>(
 }
 
 /// # Safety
-/// `c` is an instance of this model.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component.
 #[inline]
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe { with_instance::<M>(c, Call::EnterInitializationMode, |inst| inst.enter_initialization_mode()) }
 }
 
 /// # Safety
-/// `c` is an instance of this model.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component.
 #[inline]
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe { with_instance::<M>(c, Call::ExitInitializationMode, |inst| inst.exit_initialization_mode()) }
 }
 
 /// # Safety
-/// `c` is an instance of this model.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component.
 #[inline]
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe { with_instance::<M>(c, Call::Terminate, |inst| inst.terminate()) }
 }
 
 /// # Safety
-/// `c` is an instance of this model.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component.
 #[inline]
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe { with_instance::<M>(c, Call::Reset, |inst| inst.reset()) }
 }

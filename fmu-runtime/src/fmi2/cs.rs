@@ -10,7 +10,8 @@ use crate::model::Model;
 use std::ffi::c_int;
 
 /// # Safety
-/// Standard fmi2SetRealInputDerivatives arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component (the arrays are not read:
+/// the call is refused).
 #[inline]
 pub unsafe fn set_real_input_derivatives<M: Model>(
     c: fmi2Component,
@@ -19,8 +20,8 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     _order: *const fmi2Integer,
     _value: *const fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::SetRealInputDerivatives, |_| {
             Err(error("not supported: canInterpolateInputs is false, inputs are held over each step"))
@@ -29,7 +30,8 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
 }
 
 /// # Safety
-/// Standard fmi2GetRealOutputDerivatives arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component (the arrays are not
+/// written: the call is refused).
 #[inline]
 pub unsafe fn get_real_output_derivatives<M: Model>(
     c: fmi2Component,
@@ -38,8 +40,8 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::GetRealOutputDerivatives, |_| {
             Err(error("not supported: maxOutputDerivativeOrder is 0"))
@@ -48,7 +50,7 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
 }
 
 /// # Safety
-/// Standard fmi2DoStep arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component.
 #[inline]
 pub unsafe fn do_step<M: Model>(
     c: fmi2Component,
@@ -56,19 +58,19 @@ pub unsafe fn do_step<M: Model>(
     communication_step_size: fmi2Real,
     _no_set_fmu_state_prior: fmi2Boolean,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::DoStep, |inst| inst.do_step(current_communication_point, communication_step_size))
     }
 }
 
 /// # Safety
-/// `c` is an instance of this model.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component.
 #[inline]
 pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe { with_instance::<M>(c, Call::CancelStep, |_| Ok(())) }
 }
 
@@ -77,11 +79,11 @@ fn unsupported_status(kind: c_int, type_name: &str) -> Notice {
 }
 
 /// # Safety
-/// Standard fmi2GetStatus arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `value` an out-parameter.
 #[inline]
 pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Status) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::GetStatus, |_| {
             out(value, "value")?;
@@ -92,11 +94,11 @@ pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fm
 }
 
 /// # Safety
-/// Standard fmi2GetRealStatus arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `value` an out-parameter.
 #[inline]
 pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Real) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::GetRealStatus, |inst| {
             let value = out(value, "value")?;
@@ -110,11 +112,11 @@ pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: c_int, value: *m
 }
 
 /// # Safety
-/// Standard fmi2GetIntegerStatus arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `value` an out-parameter.
 #[inline]
 pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Integer) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::GetIntegerStatus, |_| {
             out(value, "value")?;
@@ -124,11 +126,11 @@ pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, kind: c_int, value:
 }
 
 /// # Safety
-/// Standard fmi2GetBooleanStatus arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `value` an out-parameter.
 #[inline]
 pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Boolean) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::GetBooleanStatus, |inst| {
             let value = out(value, "value")?;
@@ -142,11 +144,11 @@ pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: c_int, value:
 }
 
 /// # Safety
-/// Standard fmi2GetStringStatus arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `value` an out-parameter.
 #[inline]
 pub unsafe fn get_string_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2String) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::GetStringStatus, |_| {
             out(value, "value")?;

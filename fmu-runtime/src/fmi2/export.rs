@@ -59,9 +59,8 @@ macro_rules! export_fmi2 {
                 unsafe { ffi::instantiate::<M>(name, ty, guid, res, f, visible, on) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-                // SAFETY: the importer passes the standard's arguments, the contract of `ffi::free_instance`.
-                unsafe { ffi::free_instance::<M>(c) }
+            pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+                ffi::free_instance::<M>(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetupExperiment(

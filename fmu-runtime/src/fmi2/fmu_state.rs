@@ -44,11 +44,12 @@ unsafe fn store<M: Model>(c: fmi2Component, state: &Writer<fmi2FMUstate>, fresh:
 }
 
 /// # Safety
-/// Standard fmi2GetFMUstate arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `state` an out-parameter
+/// (read too: NULL asks for a new state, else it names the state to overwrite).
 #[inline]
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::GetFMUstate, |inst| {
             let state = Writer::new(state, "FMUstate")?;
@@ -58,11 +59,11 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 }
 
 /// # Safety
-/// Standard fmi2SetFMUstate arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `state` an FMU state.
 #[inline]
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::SetFMUstate, |inst| {
             with_snapshot(state, |snapshot| {
@@ -80,11 +81,12 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 }
 
 /// # Safety
-/// Standard fmi2FreeFMUstate arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `state` NULL or an
+/// out-parameter holding an FMU state.
 #[inline]
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::FreeFMUstate, |_| {
             // NULL, or a pointer to NULL: nothing to free (§2.1.8).
@@ -105,15 +107,16 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
 }
 
 /// # Safety
-/// Standard fmi2SerializedFMUstateSize arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `state` an FMU state;
+/// `size` an out-parameter.
 #[inline]
 pub unsafe fn serialized_fmu_state_size<M: Model>(
     c: fmi2Component,
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::SerializedFMUstateSize, |_| {
             *out(size, "size")? = with_snapshot::<M, _>(state, |snapshot| snapshot.serialized_size())?;
@@ -123,7 +126,8 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
 }
 
 /// # Safety
-/// Standard fmi2SerializeFMUstate arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `state` an FMU state;
+/// `bytes` an output array of `size`.
 #[inline]
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: fmi2Component,
@@ -131,8 +135,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     bytes: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::SerializeFMUstate, |_| {
             let blob = with_snapshot::<M, _>(state, |snapshot| snapshot.serialize())?;
@@ -147,7 +151,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 }
 
 /// # Safety
-/// Standard fmi2DeSerializeFMUstate arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `bytes` an input array of
+/// `size`; `state` an out-parameter, read as fmi2GetFMUstate reads it.
 #[inline]
 pub unsafe fn deserialize_fmu_state<M: Model>(
     c: fmi2Component,
@@ -155,8 +160,8 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::DeSerializeFMUstate, |inst| {
             // A writer: the state pointer may point into the blob, which is read to the end first.

@@ -31,20 +31,21 @@ fn c_event_info(info: EventInfo) -> fmi2EventInfo {
 }
 
 /// # Safety
-/// `c` is an instance of this model.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component.
 #[inline]
 pub unsafe fn set_time<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe { with_instance::<M>(c, Call::SetTime, |inst| inst.set_time(time)) }
 }
 
 /// # Safety
-/// Standard fmi2SetContinuousStates arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `x` an input array of
+/// `nx`.
 #[inline]
 pub unsafe fn set_continuous_states<M: Model>(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::SetContinuousStates, |inst| {
             let x = slice(x, nx, "x[]")?;
@@ -54,11 +55,12 @@ pub unsafe fn set_continuous_states<M: Model>(c: fmi2Component, x: *const fmi2Re
 }
 
 /// # Safety
-/// Standard fmi2GetContinuousStates arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `x` an output array of
+/// `nx`.
 #[inline]
 pub unsafe fn get_continuous_states<M: Model>(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::GetContinuousStates, |inst| {
             let x = slice_mut(x, nx, "x[]")?;
@@ -68,11 +70,12 @@ pub unsafe fn get_continuous_states<M: Model>(c: fmi2Component, x: *mut fmi2Real
 }
 
 /// # Safety
-/// Standard fmi2GetDerivatives arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `dx` an output array of
+/// `nx`.
 #[inline]
 pub unsafe fn get_derivatives<M: Model>(c: fmi2Component, dx: *mut fmi2Real, nx: usize) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::GetDerivatives, |inst| {
             let dx = slice_mut(dx, nx, "derivatives[]")?;
@@ -82,11 +85,12 @@ pub unsafe fn get_derivatives<M: Model>(c: fmi2Component, dx: *mut fmi2Real, nx:
 }
 
 /// # Safety
-/// Standard fmi2GetEventIndicators arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `indicators` an output
+/// array of `ni`.
 #[inline]
 pub unsafe fn get_event_indicators<M: Model>(c: fmi2Component, indicators: *mut fmi2Real, ni: usize) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::GetEventIndicators, |inst| {
             let indicators = slice_mut(indicators, ni, "eventIndicators[]")?;
@@ -96,15 +100,16 @@ pub unsafe fn get_event_indicators<M: Model>(c: fmi2Component, indicators: *mut 
 }
 
 /// # Safety
-/// Standard fmi2GetNominalsOfContinuousStates arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `nominals` an output array
+/// of `nx`.
 #[inline]
 pub unsafe fn get_nominals_of_continuous_states<M: Model>(
     c: fmi2Component,
     nominals: *mut fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::GetNominalsOfContinuousStates, |inst| {
             let nominals = slice_mut(nominals, nx, "x_nominal[]")?;
@@ -114,7 +119,8 @@ pub unsafe fn get_nominals_of_continuous_states<M: Model>(
 }
 
 /// # Safety
-/// Standard fmi2CompletedIntegratorStep arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `enter_event_mode` and
+/// `terminate_simulation` out-parameters (they may be one).
 #[inline]
 pub unsafe fn completed_integrator_step<M: Model>(
     c: fmi2Component,
@@ -122,8 +128,8 @@ pub unsafe fn completed_integrator_step<M: Model>(
     enter_event_mode: *mut fmi2Boolean,
     terminate_simulation: *mut fmi2Boolean,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::CompletedIntegratorStep, |inst| {
             // Writers, not references: an importer may pass one flag for both.
@@ -138,20 +144,21 @@ pub unsafe fn completed_integrator_step<M: Model>(
 }
 
 /// # Safety
-/// `c` is an instance of this model.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component.
 #[inline]
 pub unsafe fn enter_event_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe { with_instance::<M>(c, Call::EnterEventMode, |inst| inst.enter_event_mode()) }
 }
 
 /// # Safety
-/// Standard fmi2NewDiscreteStates arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `event_info` an
+/// out-parameter.
 #[inline]
 pub unsafe fn new_discrete_states<M: Model>(c: fmi2Component, event_info: *mut fmi2EventInfo) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::NewDiscreteStates, |inst| {
             let event_info = out(event_info, "fmi2EventInfo")?;
@@ -162,10 +169,10 @@ pub unsafe fn new_discrete_states<M: Model>(c: fmi2Component, event_info: *mut f
 }
 
 /// # Safety
-/// `c` is an instance of this model.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component.
 #[inline]
 pub unsafe fn enter_continuous_time_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe { with_instance::<M>(c, Call::EnterContinuousTimeMode, |inst| inst.enter_continuous_time_mode()) }
 }

@@ -19,6 +19,29 @@
 //! | cs.rs | co-simulation's own functions: doStep, cancelStep, the status queries | call, common, types, core, ffi, model |
 //! | me.rs | model exchange's own functions | call, common, types, core, ffi, model |
 //! | export.rs, export_me.rs | `export_fmi2!` and `export_fmi2_model_exchange!`: the standard's symbol names | - |
+//!
+//! # The C functions' contract
+//!
+//! The functions here are `unsafe` (but fmi2FreeInstance, safe for any pointer): an importer's pointers
+//! can be checked for much (ffi/: NULL, alignment, sizes, tags, the registries), not for everything. Each
+//! function's `# Safety` section names its arguments by these kinds, and the caller guarantees for each:
+//!
+//! - **A component** `c`: NULL; or a pointer this binary's fmi2Instantiate returned for this model, whose
+//!   fmi2FreeInstance has not begun; or a pointer to readable memory at least as large and as aligned as
+//!   the tag a slot starts with (ffi/slot.rs: a word and a `TypeId`, 24 bytes aligned to 8 on x86-64) that
+//!   is no component of this binary (another model's or another FMU's: refused with fmi2Error, nothing
+//!   written). Calls on one instance may come from several threads at once (all but one are refused with
+//!   a message) and from inside its logger callback (refused likewise); a call racing the instance's
+//!   fmi2FreeInstance, or after it, may not.
+//! - **An input array** of n values, **an output array** of n values, **an out-parameter** (one value):
+//!   NULL, or misaligned for its type (both refused), or valid for reading (input) or writing (output,
+//!   out-parameter) that many values, none of which anyone but the FMU writes during the call. Arrays and
+//!   out-parameters of one call may overlap each other.
+//! - **A string**: NULL or NUL-terminated, readable up to the NUL.
+//! - **An FMU state**: any value; only the handles this binary handed out and has not freed are used.
+//! - **The callbacks** of fmi2Instantiate: an input struct; its logger, unless NULL, callable as
+//!   fmi2CallbackLogger with its componentEnvironment for as long as the instance lives, from any thread
+//!   that calls the instance, and returning normally (no C++ exception or longjmp through the FMU).
 
 pub mod call;
 pub mod common;

@@ -14,7 +14,8 @@ use std::borrow::Cow;
 /// crate can leave the body behind a call (it did once, by chance of placement: +30 instructions a get).
 ///
 /// # Safety
-/// The arguments of those calls, as the standard defines them.
+/// As the function that calls this one: [the C functions' contract](crate::fmi2#the-c-functions-contract), with
+/// `c` a component, `vr` an input array and `value` an output array, each of `n`.
 #[inline(always)]
 unsafe fn get<M: Model, T>(
     c: fmi2Component,
@@ -25,8 +26,8 @@ unsafe fn get<M: Model, T>(
     value: *mut T,
     convert: impl Fn(f64) -> T,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, call, |inst| {
             if overlaps(vr, n, value, n) {
@@ -65,7 +66,8 @@ unsafe fn get_over_references<M: Model, T>(
 /// The body of every fmi2Set{Real,Integer,Boolean}, inlined into each as [`get`] is.
 ///
 /// # Safety
-/// The arguments of those calls, as the standard defines them.
+/// As the function that calls this one: [the C functions' contract](crate::fmi2#the-c-functions-contract), with
+/// `c` a component, `vr` and `value` input arrays of `n`.
 #[inline(always)]
 unsafe fn set<M: Model, T: Copy>(
     c: fmi2Component,
@@ -76,8 +78,8 @@ unsafe fn set<M: Model, T: Copy>(
     value: *const T,
     convert: impl Fn(T) -> f64,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, call, |inst| {
             let vrs = slice(vr, n, "vr[]")?;
@@ -89,7 +91,8 @@ unsafe fn set<M: Model, T: Copy>(
 }
 
 /// # Safety
-/// Standard fmi2GetReal arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `vr` an input array and
+/// `value` an output array, each of `n`.
 #[inline]
 pub unsafe fn get_real<M: Model>(
     c: fmi2Component,
@@ -97,13 +100,14 @@ pub unsafe fn get_real<M: Model>(
     n: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe { get::<M, _>(c, Call::GetReal, Type::Real, vr, n, value, |x| x) }
 }
 
 /// # Safety
-/// Standard fmi2GetInteger arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `vr` an input array and
+/// `value` an output array, each of `n`.
 #[inline]
 pub unsafe fn get_integer<M: Model>(
     c: fmi2Component,
@@ -111,13 +115,14 @@ pub unsafe fn get_integer<M: Model>(
     n: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe { get::<M, _>(c, Call::GetInteger, Type::Integer, vr, n, value, |x| x as fmi2Integer) }
 }
 
 /// # Safety
-/// Standard fmi2GetBoolean arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `vr` an input array and
+/// `value` an output array, each of `n`.
 #[inline]
 pub unsafe fn get_boolean<M: Model>(
     c: fmi2Component,
@@ -125,15 +130,16 @@ pub unsafe fn get_boolean<M: Model>(
     n: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         get::<M, _>(c, Call::GetBoolean, Type::Boolean, vr, n, value, |x| if x != 0.0 { fmi2True } else { fmi2False })
     }
 }
 
 /// # Safety
-/// Standard fmi2GetString arguments. The models here have no String variables.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `vr` an input array and
+/// `value` an output array, each of `n` (the models here have no String variables: nothing is written).
 #[inline]
 pub unsafe fn get_string<M: Model>(
     c: fmi2Component,
@@ -141,8 +147,8 @@ pub unsafe fn get_string<M: Model>(
     n: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::GetString, |_| {
             let vrs = slice(vr, n, "vr[]")?;
@@ -157,7 +163,8 @@ pub unsafe fn get_string<M: Model>(
 }
 
 /// # Safety
-/// Standard fmi2SetReal arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `vr` and `value` input
+/// arrays of `n`.
 #[inline]
 pub unsafe fn set_real<M: Model>(
     c: fmi2Component,
@@ -165,13 +172,14 @@ pub unsafe fn set_real<M: Model>(
     n: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe { set::<M, _>(c, Call::SetReal, Type::Real, vr, n, value, |x| x) }
 }
 
 /// # Safety
-/// Standard fmi2SetInteger arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `vr` and `value` input
+/// arrays of `n`.
 #[inline]
 pub unsafe fn set_integer<M: Model>(
     c: fmi2Component,
@@ -179,13 +187,14 @@ pub unsafe fn set_integer<M: Model>(
     n: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe { set::<M, _>(c, Call::SetInteger, Type::Integer, vr, n, value, |x| x as f64) }
 }
 
 /// # Safety
-/// Standard fmi2SetBoolean arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `vr` and `value` input
+/// arrays of `n`.
 #[inline]
 pub unsafe fn set_boolean<M: Model>(
     c: fmi2Component,
@@ -193,13 +202,14 @@ pub unsafe fn set_boolean<M: Model>(
     n: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe { set::<M, _>(c, Call::SetBoolean, Type::Boolean, vr, n, value, |x| if x != fmi2False { 1.0 } else { 0.0 }) }
 }
 
 /// # Safety
-/// Standard fmi2SetString arguments. The models here have no String variables.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `vr` and `value` input
+/// arrays of `n` (the models here have no String variables: the strings are not read).
 #[inline]
 pub unsafe fn set_string<M: Model>(
     c: fmi2Component,
@@ -207,8 +217,8 @@ pub unsafe fn set_string<M: Model>(
     n: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::SetString, |_| {
             let vrs = slice(vr, n, "vr[]")?;
@@ -222,7 +232,8 @@ pub unsafe fn set_string<M: Model>(
 }
 
 /// # Safety
-/// Standard fmi2GetDirectionalDerivative arguments.
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `unknown` an input array
+/// of `n_unknown`, `known` and `dv_known` input arrays of `n_known`, `dv_unknown` an output array of `n_unknown`.
 #[inline]
 pub unsafe fn get_directional_derivative<M: Model>(
     c: fmi2Component,
@@ -233,8 +244,8 @@ pub unsafe fn get_directional_derivative<M: Model>(
     dv_known: *const fmi2Real,
     dv_unknown: *mut fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: the caller keeps this function's `# Safety` contract: `c` is NULL or a live instance of
-    // this model, and every other pointer is NULL or valid for the length the standard gives it.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::GetDirectionalDerivative, |inst| {
             // An input array that shares memory with dvUnknown (dvKnown in place, say) is copied before

@@ -116,7 +116,7 @@ pub fn instantiate_refusal<M: Model>(name: &str, guid: &str, fmu_type: c_int) ->
     if c.is_null() {
         Some(log.lines().clone())
     } else {
-        unsafe { ffi::free_instance::<M>(c) };
+        ffi::free_instance::<M>(c);
         None
     }
 }
@@ -302,7 +302,7 @@ impl<M: Model> Harness<M> {
     /// fmi2FreeInstance now; the log stays until the harness is dropped (a call still running on another
     /// thread may log into it), and the drop frees nothing more.
     pub fn free_instance(&mut self) {
-        unsafe { ffi::free_instance::<M>(std::mem::replace(&mut self.component, std::ptr::null_mut())) };
+        ffi::free_instance::<M>(std::mem::replace(&mut self.component, std::ptr::null_mut()));
     }
 }
 

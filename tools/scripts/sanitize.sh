@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# The C boundary under AddressSanitizer (issue 24, docs/reliability.md "The C boundary"): the runtime's
+# tests (the threaded ones, the boundary cases, the bad-input matrices) and a slice of the fuzzer
+# (tests/fmi_fuzz.py) driving the three models' FMI binaries, all built by the nightly toolchain with
+# -Zsanitizer=address, must pass with zero reports (an ASan report aborts the process, so it fails the
+# test or counts as a crash of the fuzzer).
+#
+#   tools/scripts/sanitize.sh                 the suite's run (tools/scripts/test.sh)
+#   FUZZ_CALLS=1000000 tools/scripts/sanitize.sh   a longer fuzzer run (docs/reliability.md)
+#
+# Without -Zbuild-std (the nightly has no rust-src here): the project's code and its crates are
+# instrumented, the standard library is not (its own memory errors go unseen; every allocation is still
+# the sanitizer's). Debug assertions on, so the standard library's checks of unsafe preconditions run too;
+# opt-level 1 keeps the instrumented fuzzer fast enough for its per-call time limit. Its own target dir,
+# so the normal builds are untouched.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+cd "$root"
+export PATH="$HOME/.cargo/bin:$PATH"
+say() { printf 'sanitize: %s\n' "$*" >&2; }
+
+if ! nightly=$(cargo +nightly --version 2>&1); then
+    say "error: the nightly Rust toolchain is missing, and AddressSanitizer needs it ($nightly)."
+    say "Install it with: rustup toolchain install nightly --profile minimal"
+    exit 1
+fi
+target=$(rustc -vV | sed -n 's/^host: //p')
+export CARGO_TARGET_DIR="$root/target/sanitize"
+export CARGO_PROFILE_DEV_OPT_LEVEL=1
+# --target keeps the flags off build scripts and proc macros, which run on the host uninstrumented.
+export RUSTFLAGS="-Zsanitizer=address"
+export RUSTDOCFLAGS="-Zsanitizer=address"
+# Leaks are reported too; every report ends the process with this exit code.
+export ASAN_OPTIONS="detect_leaks=1:exitcode=86:abort_on_error=0"
+start=$SECONDS
+say "$nightly, target $target"
+
+# The runtime's tests that drive the C functions (tests/panic_strategy.rs is a compile check with the
+# host's rustc, which cannot read a sanitized build).
+cargo +nightly test --quiet -p fmu-runtime --target "$target" --lib \
+    --test threads --test boundary --test runtime --test reliability --test model_exchange --test panic_hook
+
+say "runtime tests: $((SECONDS - start)) s"
+# The models' FMI binaries, as the packager builds them (cdylib with the exports), instrumented.
+fmus="$CARGO_TARGET_DIR/fmus"
+rm -rf "$fmus"
+for spec in fmu-plant:UnifiedChaoticSystem fmu-controller:SyncController fmu-switching:SwitchingLaw; do
+    package=${spec%%:*} model=${spec##*:}
+    # With the runtime's features of the test build above, whose build of it is then used again.
+    cargo +nightly rustc --quiet -p "$package" --lib --crate-type cdylib --features fmi-export,fmu-runtime/testing \
+        --target "$target"
+    mkdir -p "$fmus/$model/binaries/linux64"
+    cp "$CARGO_TARGET_DIR/$target/debug/lib${package//-/_}.so" "$fmus/$model/binaries/linux64/$model.so"
+done
+
+say "FMI binaries: $((SECONDS - start)) s"
+# Python is not instrumented: the sanitizer's runtime is preloaded into it (gcc's libasan, which the
+# instrumentation of rustc's LLVM links against as well: same interface version). Python's own
+# allocations at exit are no concern of ours: no leak check there.
+libasan=$(gcc -print-file-name=libasan.so)
+[ -f "$libasan" ] || { say "error: gcc's libasan.so not found (Debian's gcc package ships it)"; exit 1; }
+export LD_PRELOAD="$libasan" ASAN_OPTIONS="detect_leaks=0:exitcode=86"
+python=python3
+# Each binary describes itself (as for the packager): the fuzzer reads the variables from it.
+"$python" - "$fmus" <<'PY'
+import ctypes, pathlib, sys
+for so in pathlib.Path(sys.argv[1]).glob("*/binaries/linux64/*.so"):
+    describe = ctypes.CDLL(str(so)).syncfmuModelDescription
+    describe.restype = ctypes.c_char_p
+    (so.parents[2] / "modelDescription.xml").write_bytes(describe())
+PY
+calls=${FUZZ_CALLS:-20000}
+fuzz() {
+    local report=$1
+    shift
+    if ! "$python" tests/fmi_fuzz.py --fmus "$fmus" --seed 24 --time-limit 20 --json "$report" "$@" >/dev/null; then
+        say "error: the fuzzer found something under AddressSanitizer ($report):"
+        "$python" -c 'import json, sys; r = json.load(open(sys.argv[1])); print(r["findings"]); print("\n".join(r["examples"]))' "$report" >&2
+        exit 1
+    fi
+}
+fuzz "$CARGO_TARGET_DIR/fuzz.json" --calls "$calls" --batch 10000
+say "fuzzer: $((SECONDS - start)) s"
+fuzz "$CARGO_TARGET_DIR/campaign.json" --campaign
+say "no report from AddressSanitizer: runtime tests, $calls fuzzed calls, the corrupted-state campaign ($((SECONDS - start)) s)"
