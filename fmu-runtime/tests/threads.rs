@@ -97,7 +97,18 @@ fn pin_to_cpu(cpu: usize) {
     unsafe { sched_setaffinity(0, std::mem::size_of::<u64>(), &mask) };
 }
 
-#[cfg(not(target_os = "linux"))]
+#[cfg(windows)]
+fn pin_to_cpu(cpu: usize) {
+    extern "system" {
+        fn GetCurrentThread() -> *mut std::ffi::c_void;
+        fn SetThreadAffinityMask(thread: *mut std::ffi::c_void, mask: usize) -> usize;
+    }
+    let cpus = thread::available_parallelism().map_or(1, |n| n.get());
+    // SAFETY: the pseudo-handle of the calling thread; a failure leaves the thread unpinned.
+    unsafe { SetThreadAffinityMask(GetCurrentThread(), 1 << (cpu % cpus.min(usize::BITS as usize))) };
+}
+
+#[cfg(not(any(target_os = "linux", windows)))]
 fn pin_to_cpu(_cpu: usize) {}
 
 /// Both threads wait here for round `r`, then start their calls at once.

@@ -79,15 +79,15 @@ fn too_long<T>(n: usize, what: &str) -> Notice {
     error(format!("{what}: n = {n} values of {size} bytes do not fit in memory"))
 }
 
-/// Whether the `na` values of `A` at `a` and the `nb` values of `B` at `b` share a byte. Two compares:
-/// cheap enough for the hot path, where a function with an output then takes a copy of its inputs only
-/// when the importer did pass one buffer twice.
+/// Whether the `na` values of `A` at `a` and the `nb` values of `B` at `b` share a byte: two
+/// subtractions and two compares (wrapping: for any pointers a plain answer, never an overflow), cheap
+/// enough for the hot path, where a function with an output then takes a copy of its inputs only when
+/// the importer did pass one buffer twice. The counts are those [`slice`] accepts, so their sizes fit.
 #[inline(always)]
 pub(crate) fn overlaps<A, B>(a: *const A, na: usize, b: *const B, nb: usize) -> bool {
     let (a, b) = (a as usize, b as usize);
-    let a_end = a.saturating_add(na.saturating_mul(std::mem::size_of::<A>()));
-    let b_end = b.saturating_add(nb.saturating_mul(std::mem::size_of::<B>()));
-    na > 0 && nb > 0 && a < b_end && b < a_end
+    let (a_len, b_len) = (na.wrapping_mul(std::mem::size_of::<A>()), nb.wrapping_mul(std::mem::size_of::<B>()));
+    b.wrapping_sub(a) < a_len || a.wrapping_sub(b) < b_len
 }
 
 /// An input struct as a reference; a notice naming `what` for NULL or a misaligned pointer.

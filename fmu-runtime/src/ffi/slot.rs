@@ -29,6 +29,7 @@ use crate::model::Model;
 use std::any::TypeId;
 use std::cell::{Cell, UnsafeCell};
 use std::ffi::c_void;
+use std::hash::{Hash, Hasher};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicU8, Ordering};
 
@@ -47,21 +48,45 @@ pub trait Call: Copy {
 }
 
 /// Marks memory as a slot of one type made by this binary: the address of a static of the binary (each
-/// FMU's binary has its own copy of this crate) and the slot's type (the model and the standard's sink).
+/// FMU's binary has its own copy of this crate) mixed with a key of the slot's type (the model and the
+/// standard's sink). One word, a constant where it is checked: one load and one compare per call.
 #[derive(Clone, Copy, PartialEq, Eq)]
-#[repr(C)]
-struct Tag {
-    binary: usize,
-    ty: TypeId,
-}
+#[repr(transparent)]
+struct Tag(u64);
 
 static BINARY: u8 = 0;
 
 impl Tag {
     #[inline(always)]
     fn of<T: 'static>() -> Tag {
-        Tag { binary: &BINARY as *const u8 as usize, ty: TypeId::of::<T>() }
+        Tag((&BINARY as *const u8 as usize as u64) ^ type_key::<T>())
     }
+
+    /// What `free` leaves behind: no slot's tag (a binary's static is never at address 0).
+    const CLEARED: Tag = Tag(0);
+}
+
+/// 64 bits of the type's `TypeId`, through its `Hash`: a hasher that only folds the words in, so that
+/// after inlining the key is a constant.
+#[inline(always)]
+fn type_key<T: 'static>() -> u64 {
+    struct Fold(u64);
+    impl Hasher for Fold {
+        fn finish(&self) -> u64 {
+            self.0
+        }
+        fn write(&mut self, bytes: &[u8]) {
+            for &b in bytes {
+                self.0 = self.0.rotate_left(8) ^ u64::from(b);
+            }
+        }
+        fn write_u64(&mut self, word: u64) {
+            self.0 = self.0.rotate_left(23) ^ word;
+        }
+    }
+    let mut fold = Fold(0x9e37_79b9_7f4a_7c15);
+    TypeId::of::<T>().hash(&mut fold);
+    fold.finish()
 }
 
 /// The memory behind a component pointer. `repr(C)`, so that the tag is at its start and is the only
@@ -108,7 +133,7 @@ unsafe fn tagged<'a, M: Model, S: Sink + 'static>(c: *mut c_void) -> Option<&'a 
     if c.is_null() || (c as usize) % std::mem::align_of::<Slot<M, S>>() != 0 {
         return None;
     }
-    // SAFETY: readable for a tag (this function's contract); every bit pattern of two words is a Tag's.
+    // SAFETY: readable for a tag (this function's contract); every bit pattern of a word is a Tag's.
     let tag = unsafe { c.cast::<Tag>().read() };
     // SAFETY: the tag says it is one of our slots of this type, which this function's contract makes live.
     (tag == Tag::of::<Slot<M, S>>()).then(|| unsafe { &*c.cast::<Slot<M, S>>() })
@@ -236,7 +261,7 @@ pub(crate) fn free<M: Model, S: Sink + 'static, C: Call>(c: *mut c_void, call: C
     let slot = c.cast::<Slot<M, S>>();
     // SAFETY: retired, so no call can reach the slot any more; a stale call that reads the tag before the
     // memory is reused finds it cleared.
-    unsafe { std::ptr::addr_of_mut!((*slot).tag).write(Tag { binary: 0, ty: TypeId::of::<()>() }) };
+    unsafe { std::ptr::addr_of_mut!((*slot).tag).write(Tag::CLEARED) };
     // SAFETY: made by `into_component` as a `Box<Slot<M, S>>`, and retired above, so freed once.
     let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(slot) })));
 }

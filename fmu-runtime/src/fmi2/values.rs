@@ -30,10 +30,10 @@ unsafe fn get<M: Model, T>(
     // the calls below rely on.
     unsafe {
         with_instance::<M>(c, call, |inst| {
+            let vrs = slice(vr, n, "vr[]")?;
             if overlaps(vr, n, value, n) {
                 return get_over_references(inst, ty, vr, n, value, convert);
             }
-            let vrs = slice(vr, n, "vr[]")?;
             let out = slice_mut(value, n, "value[]")?;
             inst.get(ty, vrs, out, convert)
         })
@@ -56,7 +56,8 @@ unsafe fn get_over_references<M: Model, T>(
     value: *mut T,
     convert: impl Fn(f64) -> T,
 ) -> Outcome {
-    // SAFETY: as this function's contract; the slice of the references is not used after the copy.
+    // SAFETY: as this function's contract; the slice of the references is not used after the copy (nor is
+    // the caller's: a slice passed in would stay borrowed for the whole call).
     let vrs = unsafe { slice(vr, n, "vr[]")? }.to_vec();
     // SAFETY: as this function's contract, and no other slice of this memory is in use any more.
     let out = unsafe { slice_mut(value, n, "value[]")? };
