@@ -7,6 +7,7 @@
 #
 #   tools/scripts/sanitize.sh                 the suite's run (tools/scripts/test.sh)
 #   FUZZ_CALLS=1000000 tools/scripts/sanitize.sh   a longer fuzzer run (docs/reliability.md)
+#   SANITIZER_TOOLCHAIN=nightly-2026-05-15 ...      another nightly than rustup's `nightly`
 #
 # Without -Zbuild-std (the nightly has no rust-src here): the project's code and its crates are
 # instrumented, the standard library is not (its own memory errors go unseen; every allocation is still
@@ -19,9 +20,11 @@ cd "$root"
 export PATH="$HOME/.cargo/bin:$PATH"
 say() { printf 'sanitize: %s\n' "$*" >&2; }
 
-if ! nightly=$(cargo +nightly --version 2>&1); then
-    say "error: the nightly Rust toolchain is missing, and AddressSanitizer needs it ($nightly)."
-    say "Install it with: rustup toolchain install nightly --profile minimal"
+toolchain=${SANITIZER_TOOLCHAIN:-nightly}
+if ! nightly=$(cargo "+$toolchain" --version 2>&1); then
+    say "error: the Rust toolchain '$toolchain' is missing, and AddressSanitizer needs a nightly one:"
+    say "$nightly"
+    say "install it with: rustup toolchain install nightly --profile minimal"
     exit 1
 fi
 target=$(rustc -vV | sed -n 's/^host: //p')
@@ -37,7 +40,7 @@ say "$nightly, target $target"
 
 # The runtime's tests that drive the C functions (tests/panic_strategy.rs is a compile check with the
 # host's rustc, which cannot read a sanitized build).
-cargo +nightly test --quiet -p fmu-runtime --target "$target" --lib \
+cargo "+$toolchain" test --quiet -p fmu-runtime --target "$target" --lib \
     --test threads --test boundary --test runtime --test reliability --test model_exchange --test panic_hook
 
 say "runtime tests: $((SECONDS - start)) s"
@@ -47,7 +50,7 @@ rm -rf "$fmus"
 for spec in fmu-plant:UnifiedChaoticSystem fmu-controller:SyncController fmu-switching:SwitchingLaw; do
     package=${spec%%:*} model=${spec##*:}
     # With the runtime's features of the test build above, whose build of it is then used again.
-    cargo +nightly rustc --quiet -p "$package" --lib --crate-type cdylib --features fmi-export,fmu-runtime/testing \
+    cargo "+$toolchain" rustc --quiet -p "$package" --lib --crate-type cdylib --features fmi-export,fmu-runtime/testing \
         --target "$target"
     mkdir -p "$fmus/$model/binaries/linux64"
     cp "$CARGO_TARGET_DIR/$target/debug/lib${package//-/_}.so" "$fmus/$model/binaries/linux64/$model.so"

@@ -62,7 +62,7 @@ impl Tag {
         Tag((&BINARY as *const u8 as usize as u64) ^ type_key::<T>())
     }
 
-    /// What `free` leaves behind: no slot's tag (a binary's static is never at address 0).
+    /// What `free` leaves behind: no slot's tag (that would take a type key equal to the static's address).
     const CLEARED: Tag = Tag(0);
 }
 

@@ -28,11 +28,11 @@
 //!
 //! - **A component** `c`: NULL; or a pointer this binary's fmi2Instantiate returned for this model, whose
 //!   fmi2FreeInstance has not begun; or a pointer to readable memory at least as large and as aligned as
-//!   the tag a slot starts with (ffi/slot.rs: a word and a `TypeId`, 24 bytes aligned to 8 on x86-64) that
-//!   is no component of this binary (another model's or another FMU's: refused with fmi2Error, nothing
-//!   written). Calls on one instance may come from several threads at once (all but one are refused with
-//!   a message) and from inside its logger callback (refused likewise); a call racing the instance's
-//!   fmi2FreeInstance, or after it, may not.
+//!   the tag a slot starts with (ffi/slot.rs: one 64-bit word) that is no component of this binary
+//!   (another model's or another FMU's: refused with fmi2Error, nothing written). Calls on one instance
+//!   may come from several threads at once (all but one are refused with a message) and from inside its
+//!   logger callback (refused likewise); a call racing the instance's fmi2FreeInstance, or after it, may
+//!   not.
 //! - **An input array** of n values, **an output array** of n values, **an out-parameter** (one value):
 //!   NULL, or misaligned for its type (both refused), or valid for reading (input) or writing (output,
 //!   out-parameter) that many values, none of which anyone but the FMU writes during the call. Arrays and
