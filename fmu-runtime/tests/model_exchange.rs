@@ -84,11 +84,13 @@ fn the_event_iteration_refuses_what_it_cannot_compute() {
     // der(x) = -rate x = -1.7e309: past the largest double.
     assert_eq!(h.set_states(&[1.7e308]), fmi2OK);
     assert_eq!(h.enter_event_mode(), fmi2OK);
-    assert_eq!(h.new_discrete_states().0, fmi2Error);
-    let message = last_error(&h);
+    // fmi2Discard: the importer's integrator chose these states (issue 23, finding 6; tests/integrator.rs).
+    assert_eq!(h.new_discrete_states().0, fmi2Discard);
+    let log = h.take_log();
+    let message = &log.last().unwrap().message;
     assert!(message.starts_with("fmi2NewDiscreteStates: der(x) = -inf is not a finite number"), "{message}");
     let (status, dx) = h.get_derivatives(1);
-    assert_eq!(status, fmi2Error, "handed out {dx:?}");
+    assert_eq!(status, fmi2Discard, "handed out {dx:?}");
     h.take_log();
     // Back to finite states: the refused iteration left no stamp of t = 0.7 behind; a new one does.
     assert_eq!(h.enter_continuous_time_mode(), fmi2OK);
@@ -115,7 +117,9 @@ fn wrong_state_matrix() {
         ("fmi2NewDiscreteStates", Box::new(|h| h.new_discrete_states().0)),
         ("fmi2EnterContinuousTimeMode", Box::new(|h| h.enter_continuous_time_mode())),
         ("fmi2DoStep", Box::new(|h| h.step(0.0, 0.1))),
-        ("fmi2SetBoolean", Box::new(|h| h.set_boolean(&[vr(Var::Flag)], &[false]))),
+        // A set to the value flag holds: refused by the state table only where no set is allowed (a change
+        // of flag in continuous-time mode is the variable rules' refusal: tests/integrator.rs).
+        ("fmi2SetBoolean", Box::new(|h| h.set_boolean(&[vr(Var::Flag)], &[true]))),
         ("fmi2Terminate", Box::new(|h| h.terminate())),
     ];
     // (state, how to get there, the calls refused there)
@@ -143,7 +147,7 @@ fn wrong_state_matrix() {
             |h| {
                 h.start_continuous_time();
             },
-            &["fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode", "fmi2DoStep", "fmi2SetBoolean"],
+            &["fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode", "fmi2DoStep"],
         ),
         (
             "Terminated",

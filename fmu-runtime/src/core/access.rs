@@ -29,7 +29,11 @@ impl<M: Model, S: Sink> Instance<M, S> {
         if !vrs.iter().all(|&vr| rules.get(vr as usize).is_some_and(|rule| rule.is(ty))) {
             self.explain_get(ty, vrs)?;
         }
-        self.refresh()?;
+        // Only calculated values need the evaluation: a get of inputs, parameters or nothing answers while
+        // the outputs cannot be computed (what an integrator that backs off from a trial step reads).
+        if self.dirty && vrs.iter().any(|&vr| rules[vr as usize].is_calculated()) {
+            self.refresh()?;
+        }
         let values = self.values.as_slice();
         for (slot, &vr) in out.iter_mut().zip(vrs) {
             *slot = convert(values[vr as usize]);
@@ -59,7 +63,7 @@ impl<M: Model, S: Sink> Instance<M, S> {
             .enumerate()
             .all(|(i, &vr)| rules.get(vr as usize).is_some_and(|rule| rule.admits(ty, phase, value(i))));
         if !admitted {
-            self.explain_set(ty, vrs, &value)?;
+            return self.set_unless_changed(ty, vrs, &value);
         }
         let values = self.values.as_mut_slice();
         for (i, &vr) in vrs.iter().enumerate() {
@@ -69,16 +73,35 @@ impl<M: Model, S: Sink> Instance<M, S> {
         Ok(())
     }
 
-    /// The refusal of a set that the rules did not admit, from the declarations; off the hot path.
+    /// A set that the rules did not admit; off the hot path. Refused, with the declarations' reason,
+    /// unless every value refused only because of the state (a discrete input or tunable parameter in
+    /// continuous-time mode, a fixed parameter after initialization) is the one the variable holds: such
+    /// a set changes nothing and is accepted, and the admitted values of the call are written (FMI 2.0
+    /// forbids the change, and there is none; OMSimulator sets every connected input after the event
+    /// iteration). The one place of this rule: the state tables admit the sets for it
+    /// (fmi2/state_machine/model_exchange.rs), docs/fmu-contracts.md §6 states it.
     #[cold]
     #[inline(never)]
-    fn explain_set(&self, ty: Type, vrs: &[u32], value: &dyn Fn(usize) -> f64) -> Outcome {
+    fn set_unless_changed(&mut self, ty: Type, vrs: &[u32], value: &dyn Fn(usize) -> f64) -> Outcome {
+        let (rules, phase) = (M::Var::RULES, self.state.phase());
         for (i, &vr) in vrs.iter().enumerate() {
             let v = self.variable(vr, ty)?;
-            if let Some(why) = self.reject(v, value(i)) {
-                return Err(error(why));
+            let x = value(i);
+            if rules[vr as usize].admits(ty, phase, x) || (v.spec().is_settable() && self.values.real(v) == x) {
+                continue;
+            }
+            return Err(error(self.reject(v, x).unwrap_or_else(|| format!("{} = {x:?} is refused", v.spec().name))));
+        }
+        let mut unchanged = 0;
+        for (i, &vr) in vrs.iter().enumerate() {
+            if rules[vr as usize].admits(ty, phase, value(i)) {
+                *self.values.slot_mut(vr as usize) = value(i);
+                self.dirty = true;
+            } else {
+                unchanged += 1;
             }
         }
+        self.trace(|| format!("{unchanged} value(s) set in state {:?} to what they hold: unchanged", self.state));
         Ok(())
     }
 }

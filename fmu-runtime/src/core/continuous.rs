@@ -80,9 +80,13 @@ impl<M: Model, S: Sink> Instance<M, S> {
         Ok(())
     }
 
+    /// The states the importer set: nothing to evaluate, except during initialization, where the
+    /// equations start them (x = x0). So they answer while the derivatives of a trial step overflow.
     pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Outcome {
         self.nx(x.len())?;
-        self.refresh()?;
+        if self.state == State::InitializationMode {
+            self.refresh()?;
+        }
         for ((state, _), slot) in continuous_states::<M::Var>().zip(x) {
             *slot = self.values.as_slice()[state.index()];
         }
@@ -100,7 +104,9 @@ impl<M: Model, S: Sink> Instance<M, S> {
 
     pub fn get_event_indicators(&mut self, indicators: &mut [f64]) -> Outcome {
         check_length("ni", indicators.len(), M::NUMBER_OF_EVENT_INDICATORS, "event indicators")?;
-        self.refresh()?;
+        if M::NUMBER_OF_EVENT_INDICATORS > 0 {
+            self.refresh()?;
+        }
         M::event_indicators(&self.values, self.time, indicators);
         Ok(())
     }

@@ -7,7 +7,7 @@
 use super::instance::Instance;
 use super::log::Sink;
 use super::state::{Interface, State};
-use super::status::{error, Outcome};
+use super::status::{Notice, Outcome, Status};
 use crate::model::{Model, Values, VariableSet};
 
 /// The first calculated value (an output, or a local such as a state derivative) whose value its
@@ -48,7 +48,10 @@ impl<M: Model, S: Sink> Instance<M, S> {
     /// Runs the model's equations at the instance's time: initialization's in initialization mode, the
     /// discrete update if `update_discrete`, then [`Model::evaluate`]. If a calculated value comes out
     /// non-finite or outside its declared range, every calculated value is put back as it was (still due
-    /// for evaluation if it was) and the call that needed them is refused.
+    /// for evaluation if it was) and the call that needed them is refused: with fmi2Discard where model
+    /// exchange's importer integrates (event and continuous-time mode: states or inputs its trial step
+    /// chose, FMI 2.0 §2.1.3 "perform a smaller step size and evaluate the model equations again"), with
+    /// fmi2Error everywhere else (the importer's settings, or a co-simulation get between steps).
     #[inline]
     pub(crate) fn evaluate(&mut self, update_discrete: bool) -> Outcome {
         self.saved.copy_calculated_from(&self.values);
@@ -61,13 +64,20 @@ impl<M: Model, S: Sink> Instance<M, S> {
         M::evaluate(&mut self.values, self.time);
         if let Some(why) = invalid_output(&self.values) {
             self.values.copy_calculated_from(&self.saved);
-            return Err(error(format!(
-                "{why}: the outputs at t = {:?} cannot be computed from these inputs",
-                self.time
-            )));
+            return Err(self.cannot_compute(why));
         }
         self.dirty = false;
         Ok(())
+    }
+
+    /// The refusal of an evaluation whose values its declarations do not allow; off the hot path.
+    #[cold]
+    #[inline(never)]
+    fn cannot_compute(&self, why: String) -> Notice {
+        let integrating = matches!(self.state, State::EventMode | State::ContinuousTimeMode);
+        let status = if integrating { Status::Discard } else { Status::Error };
+        let message = format!("{why}: the outputs at t = {:?} cannot be computed from these inputs", self.time);
+        Notice::new(status, if integrating { format!("{message} (try a smaller step)") } else { message })
     }
 
     /// Puts back the calculated values of before the last [`Instance::evaluate`] and marks them due: for

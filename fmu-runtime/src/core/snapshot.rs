@@ -140,8 +140,8 @@ impl<M: Model> Snapshot<M> {
 
     /// Is this a state the FMU could have reached through its own calls? The checks are the ones those
     /// calls make, not a second copy: each value against its declaration as the setters check it
-    /// ([`Variable::check_value`](crate::model::Variable::check_value)), the times as fmi2SetupExperiment and
-    /// fmi2DoStep check them, the parameters together as fmi2ExitInitializationMode checks them
+    /// ([`Variable::check_value`](crate::model::Variable::check_value)), the times as fmi2SetupExperiment,
+    /// fmi2DoStep and fmi2SetTime check them, the parameters together as fmi2ExitInitializationMode checks them
     /// ([`Model::validate`]), and a state code the state machine can be in.
     pub(crate) fn check_content(&self) -> Result<(), String> {
         if matches!(self.state, State::Fatal | State::Error) {
@@ -162,7 +162,11 @@ impl<M: Model> Snapshot<M> {
         if !initialized && time != self.start_time {
             return Err(format!("time = {time:?} differs from startTime = {:?} before any step", self.start_time));
         }
-        if let Some(stop) = self.stop_time.filter(|&stop| is_past_stop(time, stop)) {
+        // fmi2DoStep never ends past the stop time, but model exchange's fmi2SetTime may go there (an
+        // integrator evaluates past the end and interpolates back, time.rs) and a state taken there must
+        // read back: only the states of a co-simulation step are held to it (Terminated may be either's).
+        let stepped = matches!(self.state, State::StepComplete | State::StepFailed);
+        if let Some(stop) = self.stop_time.filter(|&stop| stepped && is_past_stop(time, stop)) {
             return Err(format!("time = {time:?} is past stopTime = {stop:?}"));
         }
         if let Some(why) = M::Var::ALL.iter().find_map(|&v| v.spec().check_value(self.values.real(v))) {

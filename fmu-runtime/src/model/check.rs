@@ -1,13 +1,12 @@
 //! The consistency of a variable table: the rules a table must keep that the type system cannot express
 //! ([`check_table`]), and the agreement of the compiled rules with the declarations ([`disagreement`]).
 
-use super::rules::type_range;
+use super::rules::{is_calculated, type_range};
 use super::table::{continuous_states, is_continuous_state, VariableSet};
 use super::variable::{Causality, Initial, Phase, Type, Variability};
 
 /// Consistency rules of a variable table that the type system cannot express; the description writer
 /// and every model's tests call this.
-/// Consistency rules of a variable table that the type system cannot express; the description writer
 pub fn check_table<V: VariableSet>() -> Result<(), String> {
     for v in V::ALL {
         let s = v.spec();
@@ -86,6 +85,9 @@ pub fn disagreement<V: VariableSet>() -> Option<String> {
     let phases = [Phase::Setup, Phase::Event, Phase::ContinuousTime];
     for (&v, rule) in V::ALL.iter().zip(V::RULES) {
         let spec = v.spec();
+        if rule.is_calculated() != is_calculated(spec) {
+            return Some(format!("{}: the rule and the declaration disagree on whether it is calculated", spec.name));
+        }
         for &x in &probes {
             if rule.holds(x) != spec.check_value(x).is_none() {
                 return Some(format!("{}: the rule and the declaration judge the value {x:?} differently", spec.name));

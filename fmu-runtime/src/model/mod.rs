@@ -111,8 +111,10 @@ pub trait Model: 'static {
     fn do_step(values: &mut Values<Self::Var>, t: f64, h: f64) -> Result<(), StepFailure>;
 
     /// d(unknown)/d(known) at the current values, for outputs (and, in model exchange, state
-    /// derivatives) with respect to inputs (and continuous states). Only called when
-    /// `PROVIDES_DIRECTIONAL_DERIVATIVE` is true; `None` means this pair is not differentiable here.
+    /// derivatives) with respect to inputs (and continuous states); during initialization also with
+    /// respect to an exact parameter the unknown's `initially` list names (FMI 2.0 §2.1.9: a state with
+    /// respect to its start value). Only called when `PROVIDES_DIRECTIONAL_DERIVATIVE` is true; `None`
+    /// means this pair is not differentiable here.
     fn partial_derivative(_values: &Values<Self::Var>, _unknown: Self::Var, _known: Self::Var) -> Option<f64> {
         None
     }

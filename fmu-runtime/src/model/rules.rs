@@ -15,8 +15,9 @@ pub struct Rule {
     /// the i32 range, 0 and 1). A NaN fails both comparisons.
     low: f64,
     high: f64,
-    /// The type's code (`Type as u8`, bits 0-1) and the [`Phase`]s in which the variable may be set
-    /// (`Phase as u8` shifted by 2, one bit each): what a call asks of a variable is one masked compare.
+    /// The type's code (`Type as u8`, bits 0-1), the [`Phase`]s in which the variable may be set
+    /// (`Phase as u8` shifted by 2, one bit each: what a call asks of a variable is one masked compare)
+    /// and, in bit 5, whether the model calculates it ([`is_calculated`]).
     key: u8,
 }
 
@@ -46,7 +47,15 @@ impl Rule {
         if input && continuous {
             settable |= Phase::ContinuousTime as u8;
         }
-        Rule { low, high, key: v.ty as u8 | settable << 2 }
+        let calculated = if is_calculated(v) { CALCULATED_BIT } else { 0 };
+        Rule { low, high, key: v.ty as u8 | settable << 2 | calculated }
+    }
+
+    /// Whether the model calculates this variable (an output or a local): a get of it needs the values
+    /// brought up to date.
+    #[inline(always)]
+    pub fn is_calculated(&self) -> bool {
+        self.key & CALCULATED_BIT != 0
     }
 
     #[inline(always)]
@@ -95,8 +104,9 @@ pub const fn type_range(ty: Type) -> (f64, f64) {
     }
 }
 
-/// The bits of [`Rule::key`] that hold the type.
+/// The bits of [`Rule::key`] that hold the type, and the one that marks a calculated variable.
 const TYPE_BITS: u8 = 3;
+const CALCULATED_BIT: u8 = 1 << 5;
 
 /// The rules of a table, in value-reference order.
 pub const fn rules<V: 'static, const N: usize>(table: &[Variable<V>; N]) -> [Rule; N] {

@@ -171,7 +171,12 @@ impl<M: Model> Harness<M> {
 
     /// fmi2SetupExperiment (start 0, no stop time), enter and exit initialization mode.
     pub fn initialize(&self) {
-        assert_eq!(self.setup(0.0, None), fmi2Status::fmi2OK);
+        self.initialize_until(None);
+    }
+
+    /// [`Harness::initialize`] with this stop time.
+    pub fn initialize_until(&self, stop: Option<f64>) {
+        assert_eq!(self.setup(0.0, stop), fmi2Status::fmi2OK);
         assert_eq!(self.enter_initialization(), fmi2Status::fmi2OK);
         assert_eq!(self.exit_initialization(), fmi2Status::fmi2OK);
     }

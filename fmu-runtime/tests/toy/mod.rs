@@ -68,6 +68,10 @@ impl Model for Toy {
             (Var::X, Var::X) => Some(1.0),
             (Var::DerX, Var::X) => Some(-v.real(Var::Rate)),
             (Var::DerX, Var::Rate) => Some(-v.real(Var::X)),
+            // During initialization x = x_start: through x.
+            (Var::X, Var::Start) => Some(1.0),
+            (Var::DerX, Var::Start) => Some(-v.real(Var::Rate)),
+            (Var::Y, Var::Gain) => Some(if v.boolean(Var::Flag) { v.real(Var::Rate) } else { 0.0 }),
             _ => None,
         }
     }

@@ -32,10 +32,13 @@ pub(super) const fn allowed(call: Call) -> u16 {
         Terminate => EVENT | CONT,
         Reset => ALIVE,
         GetReal | GetInteger | GetBoolean | GetString => INIT | EVENT | CONT | TERM | ERR,
-        // Continuous-time mode: continuous inputs only (the variable rules refuse the rest, core/access.rs).
-        SetReal => INST | INIT | EVENT | CONT,
-        // Discrete inputs and tunable parameters change at events only.
-        SetInteger | SetBoolean | SetString => INST | INIT | EVENT,
+        // In continuous-time mode only continuous inputs may change; the others, discrete inputs and
+        // tunable parameters, change at events. The sets are admitted here all the same and the variable
+        // rules decide (core/access.rs, `Instance::set`): a change of any other is refused there, naming
+        // the rule, and a set to the value the variable holds changes nothing and is accepted (OMSimulator
+        // sets every connected input after the event iteration, Booleans included).
+        SetReal | SetInteger | SetBoolean => INST | INIT | EVENT | CONT,
+        SetString => INST | INIT | EVENT,
         GetFMUstate | SetFMUstate | FreeFMUstate => ALIVE,
         SerializedFMUstateSize | SerializeFMUstate | DeSerializeFMUstate => ALIVE,
         GetDirectionalDerivative => INIT | EVENT | CONT | TERM | ERR,
@@ -86,9 +89,11 @@ mod tests {
     }
 
     #[test]
-    fn discrete_inputs_not_in_continuous_time_mode() {
-        assert!(allows(Call::SetReal, State::ContinuousTimeMode));
-        assert!(!allows(Call::SetBoolean, State::ContinuousTimeMode));
-        assert!(allows(Call::SetBoolean, State::EventMode));
+    fn sets_reach_the_variable_rules_in_continuous_time_mode() {
+        for call in [Call::SetReal, Call::SetInteger, Call::SetBoolean] {
+            assert!(allows(call, State::ContinuousTimeMode), "{call:?}");
+            assert!(allows(call, State::EventMode), "{call:?}");
+            assert!(!allows(call, State::Terminated), "{call:?}");
+        }
     }
 }
