@@ -113,8 +113,11 @@ impl Model for UnifiedChaoticSystem {
     }
 
     /// Derivatives with respect to states, controls and alpha; the states (outputs) with respect to
-    /// themselves. Everything else is zero: no output depends on an input directly.
+    /// themselves. Everything else is zero: no output depends on an input directly. During
+    /// initialization (the only time the runtime asks about a parameter) the states are x0, y0, z0, so a
+    /// partial with respect to one of those is the one with respect to its state.
     fn partial_derivative(v: &Values<Var>, unknown: Var, known: Var) -> Option<f64> {
+        let known = INITIAL.iter().position(|&p| p == known).map_or(known, |i| STATE[i]);
         let column = |vars: [Var; 3]| vars.iter().position(|&k| k == known);
         let alpha = v.real(Var::Alpha);
         if let Some(row) = DERIVATIVE.iter().position(|&d| d == unknown) {
