@@ -109,14 +109,15 @@ mod tests {
 
 /// d(u1, u2, u3) / d(xm, ym, zm, xs, ys, zs): the Jacobian of [`control`], for directional derivatives.
 pub fn control_jacobian(k: &[f64; 3], master: &State, slave: &State) -> [[f64; 6]; 3] {
-    let e = error(master, slave);
-    let [_, ym, zm] = *master;
-    let xs = slave[0];
+    let [xm, ym, zm] = *master;
+    let [xs, ys, zs] = *slave;
     // d(k.e): -k w.r.t. the master, +k w.r.t. the slave.
     let linear = [-k[0], -k[1], -k[2], k[0], k[1], k[2]];
-    // u2 - k.e = zm e1 + xs e3, u3 - k.e = -ym e1 - xs e2, with e = s - m.
-    let u2 = [-zm, 0.0, e[0] - xs, zm + e[2], 0.0, xs];
-    let u3 = [ym, -e[0] + xs, 0.0, -ym - e[1], -xs, 0.0];
+    // u2 - k.e = zm e1 + xs e3 = zm (xs - xm) + xs (zs - zm), u3 - k.e = -ym e1 - xs e2 = -ym (xs - xm) -
+    // xs (ys - ym): each entry simplified by hand (d/dzm = e1 - xs = -xm), never left to cancel in floating
+    // point, where zm + e3 is 0 for zm = 1e17 and zs = 3 instead of zs.
+    let u2 = [-zm, 0.0, -xm, zs, 0.0, xs];
+    let u3 = [ym, xm, 0.0, -ys, -xs, 0.0];
     let mut j = [linear; 3];
     for c in 0..6 {
         j[1][c] += u2[c];

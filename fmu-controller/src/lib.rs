@@ -81,9 +81,14 @@ impl Model for SyncController {
     }
 
     fn partial_derivative(v: &Values<Var>, unknown: Var, known: Var) -> Option<f64> {
-        let column = STATES.iter().position(|&s| s == known)?;
         let (m, s) = states(v);
         let e = law::error(&m, &s);
+        // The gains, knowns during initialization (the runtime asks only for the u they are declared for):
+        // u = ... + (k . e) [1, 1, 1] gives d u_i/d k_j = e_j.
+        if let Some(j) = [Var::K1, Var::K2, Var::K3].iter().position(|&k| k == known) {
+            return Some(if v.boolean(Var::Enable) { e[j] } else { 0.0 });
+        }
+        let column = STATES.iter().position(|&s| s == known)?;
         // +1 for the slave's component, -1 for the master's.
         let sign = if column < 3 { -1.0 } else { 1.0 };
         let component = column % 3;
