@@ -29,17 +29,11 @@ fn an_overflowing_input_gives_no_output_with_ok_after_the_event_iteration() {
     let (status, u) = c.get_real(&[U[0], U[1], U[2], Var::ENorm as u32]);
     assert_eq!(status, fmi2Discard, "handed out {u:?}");
     assert_eq!(c.get_real(&[Var::Xm as u32]), (fmi2OK, vec![-1.7e308]), "the input as set");
-    let (_, state) = c.get_state();
-    let (status, bytes) = c.serialize(state);
-    assert_eq!(status, fmi2OK);
-    let (status, copy) = c.deserialize(&bytes);
-    assert_eq!(status, fmi2OK, "{:?}", c.take_log());
+    assert_eq!(c.state_round_trip(), fmi2OK, "{:?}", c.take_log());
     // Back to sane inputs, the iteration goes through.
     assert_eq!(c.set_real(&[Var::Xm as u32], &[1.0]), fmi2OK);
     assert_eq!(c.new_discrete_states().0, fmi2OK);
     assert_eq!(c.get_real(&[Var::E1 as u32]), (fmi2OK, vec![-1.0]));
-    c.free_state(state);
-    c.free_state(copy);
 }
 
 /// Finding 2: a state past stopTime (fmi2SetTime is not held to it) reads back.
@@ -49,12 +43,7 @@ fn a_state_past_stop_time_reads_back() {
     c.new_discrete_states();
     c.enter_continuous_time_mode();
     assert_eq!(c.set_time(2.0), fmi2OK);
-    let (_, state) = c.get_state();
-    let (_, bytes) = c.serialize(state);
-    let (status, copy) = c.deserialize(&bytes);
-    assert_eq!(status, fmi2OK, "{:?}", c.take_log());
-    c.free_state(state);
-    c.free_state(copy);
+    assert_eq!(c.state_round_trip(), fmi2OK, "{:?}", c.take_log());
 }
 
 /// Finding 4: far from the attractor the Jacobian must not be computed by cancellation. With zm = 1e17

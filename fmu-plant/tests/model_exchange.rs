@@ -60,14 +60,7 @@ fn a_state_past_stop_time_reads_back() {
     p.new_discrete_states();
     p.enter_continuous_time_mode();
     assert_eq!(p.set_time(2.0), fmi2OK);
-    let (_, state) = p.get_state();
-    let (status, bytes) = p.serialize(state);
-    assert_eq!(status, fmi2OK);
-    let (status, copy) = p.deserialize(&bytes);
-    assert_eq!(status, fmi2OK, "{:?}", p.take_log());
-    assert_eq!(p.set_state(copy), fmi2OK);
-    p.free_state(state);
-    p.free_state(copy);
+    assert_eq!(p.state_round_trip(), fmi2OK, "{:?}", p.take_log());
 }
 
 /// Finding 5: during initialization the states start from x0, y0, z0 (ModelStructure/InitialUnknowns:

@@ -2,16 +2,42 @@
 //! Every law is right-continuous: at a switching instant it already has its new value.
 
 /// Communication points are sums or multiples of a step and may miss a switching instant by rounding:
-/// an instant counts as reached within this relative tolerance.
+/// an instant counts as reached within this tolerance relative to it (of 1 s below 1 s), and never
+/// within more than half the time to its law's neighbouring instant (a sample period, a phase of a
+/// square wave): however short the period, no instant is passed over as reached early.
 const INSTANT_TOLERANCE: f64 = 1e-9;
 
-fn reached(t: f64, instant: f64) -> bool {
-    t >= instant - INSTANT_TOLERANCE * instant.abs().max(1.0)
+/// The tolerance of [`reached`] at this instant, for instants `spacing` apart.
+fn tolerance(instant: f64, spacing: f64) -> f64 {
+    (INSTANT_TOLERANCE * instant.abs().max(1.0)).min(0.5 * spacing)
 }
 
-/// floor(x) that treats x within the tolerance below an integer as that integer.
-fn floor_tolerant(x: f64) -> f64 {
-    (x + INSTANT_TOLERANCE * x.abs().max(1.0)).floor()
+fn reached(t: f64, instant: f64) -> bool {
+    reached_spaced(t, instant, f64::INFINITY)
+}
+
+/// Whether t has reached an instant of a law whose instants are at least `spacing` apart.
+fn reached_spaced(t: f64, instant: f64, spacing: f64) -> bool {
+    t >= instant - tolerance(instant, spacing)
+}
+
+/// The first double after t: the next instant where t / period is below the resolution of t.
+fn after(t: f64) -> f64 {
+    match t {
+        _ if t > 0.0 => f64::from_bits(t.to_bits() + 1),
+        _ if t < 0.0 => f64::from_bits(t.to_bits() - 1),
+        _ => f64::from_bits(1),
+    }
+}
+
+/// `next` if it lies after t; otherwise (rounded onto t, or before it, when the period is below the
+/// resolution of t) the first double after t: a time event is never in the past.
+fn not_before(next: f64, t: f64) -> f64 {
+    if next > t {
+        next
+    } else {
+        after(t)
+    }
 }
 
 /// Up to three steps: `initial` before the first time, then each level from its time on.
@@ -42,15 +68,33 @@ pub fn chirp_cycles(t: f64, f0: f64, f1: f64, duration: f64) -> f64 {
 
 /// `high` on [delay + n period, delay + (n + duty) period) for n >= 0, `low` elsewhere (and before delay).
 pub fn square(t: f64, period: f64, delay: f64, duty: f64, low: f64, high: f64) -> f64 {
-    if !reached(t, delay) {
+    let spacing = square_spacing(period, duty);
+    if !reached_spaced(t, delay, spacing) {
         return low;
     }
-    let cycles = (t - delay) / period;
-    let phase = cycles - floor_tolerant(cycles);
-    if phase < duty - INSTANT_TOLERANCE {
-        high
-    } else {
+    let n = last_rise(t, period, delay, spacing);
+    if reached_spaced(t, delay + (n + duty) * period, spacing) {
         low
+    } else {
+        high
+    }
+}
+
+/// The shorter of a square wave's two phases: the least time between two of its edges.
+fn square_spacing(period: f64, duty: f64) -> f64 {
+    duty.min(1.0 - duty) * period
+}
+
+/// n of the last rise delay + n period reached at t (t past the delay): the quotient, corrected by one
+/// where it and the tolerance disagree.
+fn last_rise(t: f64, period: f64, delay: f64, spacing: f64) -> f64 {
+    let n = ((t - delay) / period).floor().max(0.0);
+    if reached_spaced(t, delay + (n + 1.0) * period, spacing) {
+        n + 1.0
+    } else if n > 0.0 && !reached_spaced(t, delay + n * period, spacing) {
+        n - 1.0
+    } else {
+        n
     }
 }
 
@@ -61,21 +105,19 @@ pub fn next_instant(t: f64, instants: impl IntoIterator<Item = f64>) -> Option<f
 
 /// The next edge of [`square`] after t: the first rise at `delay`, then each fall and rise.
 pub fn next_square_edge(t: f64, period: f64, delay: f64, duty: f64) -> f64 {
-    if !reached(t, delay) {
+    let spacing = square_spacing(period, duty);
+    if !reached_spaced(t, delay, spacing) {
         return delay;
     }
-    let cycles = (t - delay) / period;
-    let n = floor_tolerant(cycles);
-    if cycles - n < duty - INSTANT_TOLERANCE {
-        delay + (n + duty) * period
-    } else {
-        delay + (n + 1.0) * period
-    }
+    let n = last_rise(t, period, delay, spacing);
+    let fall = delay + (n + duty) * period;
+    let next = if reached_spaced(t, fall, spacing) { delay + (n + 1.0) * period } else { fall };
+    not_before(next, t)
 }
 
 /// The next sample instant of sample and hold after t.
 pub fn next_sample(t: f64, period: f64) -> f64 {
-    (sample_index(t, period) + 1) as f64 * period
+    not_before((sample_index(t, period) + 1.0) * period, t)
 }
 
 /// The k-th draw (k = 0, 1, ...) of SplitMix64 (Steele, Lea & Flood, 2014) seeded with `seed`, as a
@@ -90,9 +132,17 @@ pub fn splitmix64_uniform(seed: u64, k: u64) -> f64 {
     (z >> 11) as f64 / (1u64 << 53) as f64
 }
 
-/// The sample index of t for sample-and-hold with period `period`: the law is evaluated at index * period.
-pub fn sample_index(t: f64, period: f64) -> u64 {
-    floor_tolerant(t / period).max(0.0) as u64
+/// The sample index of t for sample and hold with period `period`, the last k whose instant k period t
+/// has reached: the law is evaluated at k period. A whole number held as a double, exact as far as t
+/// resolves it (beyond 2^64 too, where an integer type would wrap or saturate).
+pub fn sample_index(t: f64, period: f64) -> f64 {
+    ((t + tolerance(t, period)) / period).floor().max(0.0)
+}
+
+/// The index of sample k's draw of the random law: k mod 2^64, the period of SplitMix64's state in k
+/// ([`splitmix64_uniform`]), so sample k takes draw k wherever k is past the integer types.
+pub fn draw_index(k: f64) -> u64 {
+    k.rem_euclid(18_446_744_073_709_551_616.0) as u64
 }
 
 #[cfg(test)]
@@ -166,9 +216,11 @@ mod tests {
 
     #[test]
     fn sample_index_tolerates_rounding() {
-        assert_eq!(sample_index(0.25 * 3.0, 0.25), 3);
-        assert_eq!(sample_index(0.1 * 3.0, 0.1), 3, "0.30000000000000004 / 0.1 and 3 * 0.1");
-        assert_eq!(sample_index(0.7 - 1e-13, 0.1), 7);
-        assert_eq!(sample_index(0.0, 0.1), 0);
+        assert_eq!(sample_index(0.25 * 3.0, 0.25), 3.0);
+        assert_eq!(sample_index(0.1 * 3.0, 0.1), 3.0, "0.30000000000000004 / 0.1 and 3 * 0.1");
+        assert_eq!(sample_index(0.7 - 1e-13, 0.1), 7.0);
+        assert_eq!(sample_index(0.0, 0.1), 0.0);
+        assert_eq!(draw_index(2f64.powi(65) + 2f64.powi(20)), 1 << 20, "k mod 2^64");
+        assert_eq!(draw_index(12345.0), 12345);
     }
 }

@@ -104,7 +104,7 @@ fn alpha_law(v: &Values<Var>, t: f64) -> f64 {
         2 => laws::sine(t, r(Var::SineOmega), r(Var::Amplitude), r(Var::Bias)),
         3 => laws::chirp(t, r(Var::ChirpF0), r(Var::ChirpF1), r(Var::ChirpDuration), r(Var::Amplitude), r(Var::Bias)),
         4 => {
-            let k = laws::sample_index(t, r(Var::SamplePeriod));
+            let k = laws::draw_index(laws::sample_index(t, r(Var::SamplePeriod)));
             let u = laws::splitmix64_uniform(v.integer(Var::Seed) as u64, k);
             r(Var::RandomLow) + (r(Var::RandomHigh) - r(Var::RandomLow)) * u
         }
@@ -160,7 +160,7 @@ impl Model for SwitchingLaw {
         let law = v.integer(Var::Law);
         // Sine and chirp without sampling are continuous in t; every other law jumps only at events.
         let t_alpha = if period > 0.0 || !(law == 2 || law == 3) { v.real(Var::EventTime) } else { t };
-        let held = if period > 0.0 { laws::sample_index(t_alpha, period) as f64 * period } else { t_alpha };
+        let held = if period > 0.0 { laws::sample_index(t_alpha, period) * period } else { t_alpha };
         // The random law is indexed by sample; the others are evaluated at the held instant.
         let alpha = alpha_law(v, if law == 4 { t_alpha } else { held });
         v.set_real(Var::Alpha, alpha.clamp(0.0, 1.0));

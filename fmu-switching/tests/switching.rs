@@ -1,21 +1,13 @@
 //! The switching law through the runtime's C functions: values at communication points.
 
+mod common;
+
 use fmu_runtime::fmi2::fmi2Status::*;
 use fmu_runtime::testing::Harness;
 use fmu_switching::{laws, SwitchingLaw as L, Var};
 
 fn law(setup: &[(Var, f64)], ints: &[(Var, i32)]) -> Harness<L> {
-    let h = Harness::<L>::new("law");
-    h.setup(0.0, None);
-    h.enter_initialization();
-    for &(v, x) in setup {
-        assert_eq!(h.set_real(&[v as u32], &[x]), fmi2OK, "{v:?}");
-    }
-    for &(v, x) in ints {
-        assert_eq!(h.set_integer(&[v as u32], &[x]), fmi2OK, "{v:?}");
-    }
-    assert_eq!(h.exit_initialization(), fmi2OK, "{:?}", h.take_log());
-    h
+    common::configured(Harness::<L>::new("law"), setup, ints, None)
 }
 
 /// alpha at every communication point k h, k = 0..n.

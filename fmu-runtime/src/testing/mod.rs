@@ -277,6 +277,24 @@ impl<M: Model> Harness<M> {
         };
         (status, FmuState(state))
     }
+    /// Takes the instance's FMU state, serializes it and deserializes the bytes: the status of each
+    /// step (the first that is not fmi2OK), the FMU states freed. What the FMU wrote it must read back.
+    pub fn state_round_trip(&self) -> fmi2Status {
+        let (status, state) = self.get_state();
+        if status != fmi2Status::fmi2OK {
+            return status;
+        }
+        let (mut status, bytes) = self.serialize(state);
+        if status == fmi2Status::fmi2OK {
+            let (deserialized, copy) = self.deserialize(&bytes);
+            status = deserialized;
+            if !copy.is_null() {
+                self.free_state(copy);
+            }
+        }
+        self.free_state(state);
+        status
+    }
     /// The raw pointer, for calls the harness does not wrap.
     pub fn raw_state(state: FmuState) -> fmi2FMUstate {
         state.0
