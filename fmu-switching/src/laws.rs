@@ -117,7 +117,19 @@ pub fn next_square_edge(t: f64, period: f64, delay: f64, duty: f64) -> f64 {
 
 /// The next sample instant of sample and hold after t.
 pub fn next_sample(t: f64, period: f64) -> f64 {
-    not_before((sample_index(t, period) + 1.0) * period, t)
+    let k = sample_index(t, period);
+    not_before(if k.is_finite() { (k + 1.0) * period } else { t }, t)
+}
+
+/// The instant of the sample held at t: k period, or t itself where k is past the largest double (t /
+/// period overflows; the samples are then far below the resolution of t).
+pub fn held_instant(t: f64, period: f64) -> f64 {
+    let k = sample_index(t, period);
+    if k.is_finite() {
+        k * period
+    } else {
+        t
+    }
 }
 
 /// The k-th draw (k = 0, 1, ...) of SplitMix64 (Steele, Lea & Flood, 2014) seeded with `seed`, as a
@@ -140,7 +152,8 @@ pub fn sample_index(t: f64, period: f64) -> f64 {
 }
 
 /// The index of sample k's draw of the random law: k mod 2^64, the period of SplitMix64's state in k
-/// ([`splitmix64_uniform`]), so sample k takes draw k wherever k is past the integer types.
+/// ([`splitmix64_uniform`]), so sample k takes draw k wherever k is past the integer types (draw 0 for
+/// a k past the largest double).
 pub fn draw_index(k: f64) -> u64 {
     k.rem_euclid(18_446_744_073_709_551_616.0) as u64
 }

@@ -160,7 +160,7 @@ impl Model for SwitchingLaw {
         let law = v.integer(Var::Law);
         // Sine and chirp without sampling are continuous in t; every other law jumps only at events.
         let t_alpha = if period > 0.0 || !(law == 2 || law == 3) { v.real(Var::EventTime) } else { t };
-        let held = if period > 0.0 { laws::sample_index(t_alpha, period) * period } else { t_alpha };
+        let held = if period > 0.0 { laws::held_instant(t_alpha, period) } else { t_alpha };
         // The random law is indexed by sample; the others are evaluated at the held instant.
         let alpha = alpha_law(v, if law == 4 { t_alpha } else { held });
         v.set_real(Var::Alpha, alpha.clamp(0.0, 1.0));
@@ -199,7 +199,8 @@ impl Model for SwitchingLaw {
         };
         let enable_event = (v.integer(Var::EnableLaw) == 1)
             .then(|| laws::next_square_edge(t, r(Var::EnablePeriod), r(Var::EnableDelay), r(Var::EnableDuty)));
-        [alpha_event, enable_event].into_iter().flatten().min_by(f64::total_cmp)
+        // (An instant past the largest double is no time event: there is no time to announce.)
+        [alpha_event, enable_event].into_iter().flatten().filter(|t| t.is_finite()).min_by(f64::total_cmp)
     }
 
     /// A function of time only: a step only moves the time.

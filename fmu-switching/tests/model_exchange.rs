@@ -53,6 +53,17 @@ fn the_sample_index_does_not_wrap_at_2_to_the_64() {
     assert_eq!(sine.reals(&[Var::Alpha as u32]), vec![0.5 + 0.5 * (1e-6 * t).sin()]);
 }
 
+/// At the far end of time: t / sample_period past the largest double (t = 1e300, 1e-9 s samples), and t
+/// the largest double itself, which has no later instant to announce.
+#[test]
+fn the_law_holds_at_the_largest_times() {
+    let h = law(&[(Var::SamplePeriod, 1e-9)], &[(Var::Law, 4)], None);
+    let next = next_event(event_at(&h, 1e300));
+    assert_eq!(next, f64::from_bits(1e300f64.to_bits() + 1));
+    let info = event_at(&h, f64::MAX);
+    assert_eq!(info.nextEventTimeDefined, 0, "{info:?}");
+}
+
 /// Finding 7, samples: with sample_period below 1e-9 t the relative tolerance spans several samples
 /// (1e-5 s at t = 1e4 s against samples every 1e-6 s); an event at sample k must announce k + 1, not
 /// skip ten. The tolerance never exceeds half a period.
