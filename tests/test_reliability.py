@@ -1,6 +1,7 @@
 """Reliability of the packaged FMUs under a hostile importer (issue 14, docs/reliability.md): the random
-call-sequence fuzzer, the corrupted-state campaign and eight threads against one, all through the real
-shared libraries loaded by ctypes (tests/fmi_fuzz.py)."""
+call-sequence fuzzer of co-simulation, the corrupted-state campaign of both interfaces and eight threads
+against one, all through the real shared libraries loaded by ctypes (tests/fmi_fuzz.py; model exchange's
+random calls: test_fuzz_model_exchange.py)."""
 
 import ctypes as C
 import math
@@ -37,8 +38,10 @@ def test_random_calls_find_no_crash_hang_silent_status_or_bad_output(fmu_dir):
     report = fmi_fuzz.fuzz(fmu_dir, CALLS, BATCH, seed=14, time_limit=TIME_LIMIT)
     assert report["findings"] == {}, "\n".join(report["examples"])
     assert report["calls"] >= CALLS
-    # The run reached every function and every outcome a hostile importer can provoke.
-    assert len(report["per_function"]) == 32, sorted(report["per_function"])
+    # The run reached every function and every outcome a hostile importer can provoke (model exchange's
+    # own functions too, refused on a co-simulation instance).
+    every = set(fmi_fuzz.CO_SIMULATION_API) | set(fmi_fuzz.MODEL_EXCHANGE_ONLY)
+    assert set(report["per_function"]) == every, sorted(every - set(report["per_function"]))
     for status in ("fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error"):
         assert report["statuses"][status] > 0, report["statuses"]
     assert report["slowest_call_s"] < TIME_LIMIT
@@ -48,10 +51,12 @@ def test_every_corrupted_state_is_refused_or_valid(fmu_dir):
     report = fmi_fuzz.run_batch(fmu_dir, 14, 0, TIME_LIMIT, ("--campaign",))
     assert report["findings"] == {}, "\n".join(report["examples"])
     assert report["accepted_invalid"] == 0
-    # Every truncation and bit flip of two blobs per model, every field rewritten: over 20000 blobs; the
-    # ones accepted are those whose rewritten field still holds a value a setter allows.
-    assert report["blobs"] > 20_000
+    # Every truncation and bit flip of four blobs per model (two per interface: before initialization, and
+    # stepped or past the stop time), every field rewritten: over 40000 blobs; the ones accepted are those
+    # whose rewritten field still holds a value a setter allows.
+    assert report["blobs"] > 40_000
     assert 0 < report["accepted"] < report["blobs"] / 5
+    assert report["refused_valid"] == 0
 
 
 def test_the_restated_rules_see_a_bad_blob(models):
@@ -74,6 +79,13 @@ def test_the_restated_rules_see_a_bad_blob(models):
     error_state = bytearray(good)
     error_state[at["flags"]] = 6
     assert fmi_fuzz.blob_error(model, fmi_fuzz.reseal(bytes(error_state))) == "state code 6"
+    # Past a stop time of 1: impossible after a step (StepComplete), possible in continuous-time mode (9).
+    past_stop = bytearray(good)
+    past_stop[at["flags"] + 2] = 1
+    struct.pack_into("<3d", past_stop, at["times"], 2.0, 0.0, 1.0)
+    assert "past stop" in fmi_fuzz.blob_error(model, fmi_fuzz.reseal(bytes(past_stop)))
+    past_stop[at["flags"]] = 9
+    assert fmi_fuzz.blob_error(model, fmi_fuzz.reseal(bytes(past_stop))) is None
 
 
 def synchronize(models, libs, alpha: float, slave0: tuple, steps: int) -> bytes:
