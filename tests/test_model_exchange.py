@@ -181,3 +181,38 @@ def test_fmu_state_round_trip_in_model_exchange(plant):
     fmu.freeFMUstate(state)
     fmu.terminate()
     fmu.freeInstance()
+
+
+def test_unchanged_inputs_set_between_events_pass_silently(controller):
+    """OMSimulator's way (issue 21): after the event iteration, back in continuous-time mode, every
+    connected input is set again, the Boolean enable included. Unchanged, that passes with no message at
+    warning level or above; enable switched off between events is refused, naming the rule."""
+    from fmpy.fmi1 import FMICallException
+    from fmpy.fmi2 import (calloc, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                           fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, free)
+    from fmpy.logging import addLoggerProxy
+
+    messages = []
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(
+        lambda env, name, status, category, text: messages.append((status, text.decode())))
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(ctypes.byref(callbacks))
+    md, vr = controller.description, controller.vr
+    fmu = FMU2Model(guid=md.guid, unzipDirectory=controller.directory,
+                    modelIdentifier=md.modelExchange.modelIdentifier, instanceName="controller")
+    fmu.instantiate(callbacks=callbacks)
+    continuous_time(fmu)
+    states = [vr[n] for n in ("xm", "ym", "zm", "xs", "ys", "zs")]
+    for t in (0.1, 0.2):
+        fmu.setTime(t)
+        fmu.setReal(states, [1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
+        fmu.setBoolean([vr["enable"]], [True])
+    assert [m for m in messages if m[0] >= 1] == []
+    assert fmu.getReal([vr["u1"]]) != [0.0], "still enabled"
+    with pytest.raises(FMICallException):
+        fmu.setBoolean([vr["enable"]], [False])
+    assert messages[-1] == (3, "fmi2SetBoolean: enable = false cannot be set in continuous-time mode: only "
+                               "continuous inputs can, the rest at events"), messages
+    fmu.freeInstance()
