@@ -30,10 +30,9 @@ impl<M: Model, S: Sink> Instance<M, S> {
             self.explain_get(ty, vrs)?;
         }
         // Only calculated values need the evaluation: a get of inputs, parameters or nothing answers while
-        // the outputs cannot be computed (what an integrator that backs off from a trial step reads).
-        if self.dirty && vrs.iter().any(|&vr| rules[vr as usize].is_calculated()) {
-            self.refresh()?;
-        }
+        // the outputs cannot be computed (what an integrator that backs off from a trial step reads). Asked
+        // only once the evaluation failed, so that the common get pays nothing for it.
+        self.refresh().or_else(|refusal| if reads_calculated::<M::Var>(vrs) { Err(refusal) } else { Ok(()) })?;
         let values = self.values.as_slice();
         for (slot, &vr) in out.iter_mut().zip(vrs) {
             *slot = convert(values[vr as usize]);
@@ -104,4 +103,11 @@ impl<M: Model, S: Sink> Instance<M, S> {
         self.trace(|| format!("{unchanged} value(s) set in state {:?} to what they hold: unchanged", self.state));
         Ok(())
     }
+}
+
+/// Whether a get of these (known) variables reads a calculated one; off the hot path.
+#[cold]
+#[inline(never)]
+fn reads_calculated<V: VariableSet>(vrs: &[u32]) -> bool {
+    vrs.iter().any(|&vr| V::RULES[vr as usize].is_calculated())
 }
