@@ -65,9 +65,8 @@ def simulate(fmus):
 def reproduced(tmp_path_factory):
     """One `syncfmu reproduce` run (the main job, with the small campaign) for every test that reads its
     pages: (its output folder, its stdout)."""
-    import subprocess
+    import commands
     syncfmu = REPO / "target" / "release" / "syncfmu"
     out = tmp_path_factory.mktemp("reproduce")
-    done = subprocess.run([str(syncfmu), "reproduce", "--out", str(out)], capture_output=True, text=True)
-    assert done.returncode == 0, done.stderr
+    done = commands.run([syncfmu, "reproduce", "--out", out])
     return out, done.stdout

@@ -31,6 +31,7 @@ import pandas as pd
 import pyarrow.csv
 import pytest
 
+import commands
 from conftest import DIST, GAINS, REPO
 from syncfmu.campaign import report, spec
 from syncfmu.campaign import run as running
@@ -117,9 +118,7 @@ def assert_each_row_reruns_alone(rows: pd.DataFrame, tmp_path):
     (step policy included), bit for bit: the figures recomputed from the simulate CSV by their definitions."""
     for row in rows.to_dict("records"):
         out = tmp_path / f"case{row['id']}"
-        done = subprocess.run([str(SYNCFMU), *report.rerun_args(row), "--out", str(out), "--fmus", str(DIST)],
-                              capture_output=True, text=True)
-        assert done.returncode == 0, done.stderr
+        commands.run([SYNCFMU, *report.rerun_args(row), "--out", out, "--fmus", DIST])
         (csv_path,) = out.glob("*.csv")
         csv = read_csv(csv_path)
         if row["step_policy"] == "fixed":
@@ -262,15 +261,17 @@ def start_campaign(path, dataset):
 def wait_for_parts(dataset, count, process, timeout=120):
     deadline = time.monotonic() + timeout
     while len(list(dataset.glob("part-*.parquet"))) < count:
-        assert process.poll() is None, process.communicate()
+        assert process.poll() is None, commands.explain(process.args, process.returncode, *process.communicate())
         assert time.monotonic() < deadline, "the campaign made no progress"
         time.sleep(0.05)
 
 
 def stop(process):
+    """Kills the campaign if it still runs; its streams go to the test's output (shown if the test fails)."""
     if process.poll() is None:
         process.kill()
-    process.communicate(timeout=30)
+    out, err = process.communicate(timeout=30)
+    print(commands.explain(process.args, process.returncode, out, err))
 
 
 @contextlib.contextmanager
@@ -296,8 +297,7 @@ def test_killing_a_worker_mid_campaign_loses_no_case_and_runs_none_twice(tmp_pat
         assert workers, "no worker process found"
         workers[0].kill()
         assert len(list(dataset.glob("part-*.parquet"))) < len(campaign.batches()), "killed mid-campaign"
-        out, err = process.communicate(timeout=300)
-        assert process.returncode == 0, err
+        commands.finish(process, timeout=300)
     left = len(campaign.batches()) - len(list(dataset.glob("part-*.parquet")))
     assert left == 0
     rows = pd.read_parquet(dataset)
@@ -307,8 +307,7 @@ def test_killing_a_worker_mid_campaign_loses_no_case_and_runs_none_twice(tmp_pat
 def test_an_interrupted_campaign_resumes_where_it_stopped(tmp_path):
     with campaign_under_way(tmp_path, 3) as (campaign, dataset, process):
         process.send_signal(signal.SIGINT)
-        out, err = process.communicate(timeout=60)
-    assert process.returncode == 130, err
+        out, err = commands.finish(process, expect=130, timeout=60)
     assert "run the same command again to resume" in err
     done = len(list(dataset.glob("part-*.parquet")))
     total = len(campaign.batches())
@@ -431,9 +430,7 @@ def test_a_step_policy_needs_every_gains_h_star_table_and_names_the_field(tmp_pa
 
 def test_the_command_line_names_the_file_and_field_and_exits_non_zero(tmp_path):
     path = write_campaign(tmp_path, TINY.replace("radius = [5, 300]", "radius = [-5]"))
-    done = subprocess.run([sys.executable, "-m", "syncfmu.campaign", "run", str(path), "--out", str(tmp_path / "d")],
-                          capture_output=True, text=True)
-    assert done.returncode == 1
+    done = commands.run([sys.executable, "-m", "syncfmu.campaign", "run", path, "--out", tmp_path / "d"], expect=1)
     assert f"campaign: error: campaign {path}: field \"axes.radius[0]\" = -5 must be a positive number" in done.stderr
     assert not (tmp_path / "d").exists()
 
@@ -497,6 +494,8 @@ def test_a_real_scheduler_and_worker_as_separate_processes(tmp_path):
                 p.kill()
                 p.wait()
         logs.close()
+        # The scheduler's and the worker's messages, shown if the test fails.
+        print((tmp_path / "dask.log").read_text())
 
 
 def test_a_failing_batch_stops_the_campaign_naming_the_batch_and_writes_nothing(tmp_path):

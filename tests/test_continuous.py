@@ -3,12 +3,11 @@
 equations in master and error coordinates (no cancellation of large states), and against the certificate,
 which for a continuous u holds as proven (docs/model-exchange.md)."""
 
-import subprocess
-
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+import commands
 from syncfmu import load_gains, load_scenario, run
 from reference import _control, _rates, law_values
 
@@ -156,8 +155,8 @@ def test_the_rust_and_fmpy_continuous_masters_agree(s1, tmp_path):
 
     if not SYNCFMU.exists():
         pytest.fail(f"{SYNCFMU} is missing: tools/scripts/test.sh builds it with cargo test --release")
-    subprocess.run([str(SYNCFMU), "simulate", "s1", "--gains", "paper", "--comm-step", "0.001", "--interface", "me",
-                    "--out", str(tmp_path), "--fmus", str(DIST)], check=True, capture_output=True)
+    commands.run([SYNCFMU, "simulate", "s1", "--gains", "paper", "--comm-step", "0.001", "--interface", "me",
+                  "--out", tmp_path, "--fmus", DIST])
     rust = np.genfromtxt(tmp_path / "s1-paper-1ms-me.csv", delimiter=",", names=True)
     sim, _, _ = s1
     rust = rust[: len(sim)]

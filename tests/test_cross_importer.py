@@ -3,11 +3,11 @@
 communication point must agree. They are bit for bit equal: each FMU is deterministic, and the CSV writes
 shortest round-trip floats; the test allows 1e-12 (relative to the value's size) all the same."""
 
-import subprocess
 
 import numpy as np
 import pytest
 
+import commands
 from conftest import DIST, REPO
 from syncfmu import FIELDS, all_scenarios, paper_runs
 
@@ -18,8 +18,7 @@ CONFIGS = paper_runs()
 def rust_master(name, gains, h, out):
     if not SYNCFMU.exists():
         pytest.fail(f"{SYNCFMU} is missing: tools/scripts/test.sh builds it with cargo test --release")
-    subprocess.run([str(SYNCFMU), "simulate", name, "--gains", gains, "--comm-step", repr(h), "--out", str(out),
-                    "--fmus", str(DIST)], check=True, capture_output=True)
+    commands.run([SYNCFMU, "simulate", name, "--gains", gains, "--comm-step", repr(h), "--out", out, "--fmus", DIST])
     return np.genfromtxt(out / f"{name}-{gains}-{h * 1e3:g}ms.csv", delimiter=",", names=True)
 
 
@@ -58,8 +57,8 @@ def _policy_scenario(tmp_path, far: bool):
 def test_both_masters_take_the_same_variable_steps(fmus, tmp_path, policy, far):
     from syncfmu import run
     scenario, path = _policy_scenario(tmp_path, far)
-    subprocess.run([str(SYNCFMU), "simulate", str(path), "--gains", "default", "--step-policy", policy,
-                    "--out", str(tmp_path), "--fmus", str(DIST)], check=True, capture_output=True)
+    commands.run([SYNCFMU, "simulate", path, "--gains", "default", "--step-policy", policy, "--out", tmp_path,
+                  "--fmus", DIST])
     rust = np.genfromtxt(tmp_path / f"{path.stem}-default-20ms-{policy}.csv", delimiter=",", names=True)
     py = run(fmus, scenario, "default", step_policy=policy)
     steps = np.diff(py["time"])

@@ -4,11 +4,11 @@ it needs no library outside that baseline's system set. The symbol versions are 
 (binutils), the needed libraries with objdump -p."""
 
 import re
-import subprocess
 import zipfile
 
 import pytest
 
+import commands
 from conftest import fmu_path
 
 BASELINE = (2, 17)
@@ -34,11 +34,11 @@ def test_the_binary_needs_at_most_glibc_2_17(identifier, tmp_path):
         name = f"binaries/linux64/{identifier}.so"
         binary = tmp_path / f"{identifier}.so"
         binary.write_bytes(fmu.read(name))
-    symbols = subprocess.run(["objdump", "-T", str(binary)], check=True, capture_output=True, text=True).stdout
+    symbols = commands.run(["objdump", "-T", binary]).stdout
     versions = glibc_versions(symbols)
     assert versions, "no versioned glibc symbol found: the reader is broken"
     above = sorted(v for v in versions if v > BASELINE)
     assert not above, f"{name} needs " + ", ".join("GLIBC_" + ".".join(map(str, v)) for v in above)
-    headers = subprocess.run(["objdump", "-p", str(binary)], check=True, capture_output=True, text=True).stdout
+    headers = commands.run(["objdump", "-p", binary]).stdout
     needed = set(re.findall(r"^\s*NEEDED\s+(\S+)", headers, re.M))
     assert "libc.so.6" in needed and needed <= SYSTEM_LIBRARIES, needed

@@ -3,11 +3,11 @@ compilation (the packager asks the freshly built binary for its own description)
 another description and a binary that starts with that gain."""
 
 import json
-import subprocess
 import zipfile
 
 import pytest
 
+import commands
 from conftest import DIST, REPO, unzipped
 from syncfmu import Instance, load_gains
 
@@ -18,8 +18,7 @@ GAINS = ["k1", "k2", "k3"]
 @pytest.fixture(scope="module")
 def paper_controller(tmp_path_factory):
     out = tmp_path_factory.mktemp("paper-fmus")
-    subprocess.run([str(SYNCFMU), "package", "--gains", str(REPO / "tools/gains/paper.json"), "--out", str(out)],
-                   check=True, capture_output=True)
+    commands.run([SYNCFMU, "package", "--gains", REPO / "tools/gains/paper.json", "--out", out])
     return unzipped("SyncController", out, path=out / "SyncController.fmu")
 
 

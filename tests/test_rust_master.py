@@ -1,7 +1,7 @@
 """The Rust master (`syncfmu simulate`) on bad scenario values that only the loaded FMUs' types reveal."""
 
-import subprocess
 
+import commands
 from conftest import DIST, REPO
 
 SYNCFMU = REPO / "target" / "release" / "syncfmu"
@@ -14,7 +14,5 @@ def test_an_integer_too_large_for_fmi_is_refused_by_name(tmp_path):
     lines = [("seed = 1099511627776" if line.startswith("seed = ") else line) for line in scenario.splitlines()]
     path = tmp_path / "big_seed.toml"
     path.write_text("\n".join(lines) + "\n")
-    run = subprocess.run([str(SYNCFMU), "simulate", str(path), "--fmus", str(DIST), "--out", str(tmp_path)],
-                         capture_output=True, text=True)
-    assert run.returncode == 1, run.stderr
-    assert "seed = 1099511627776 does not fit an FMI 2.0 Integer (32 bits)" in run.stderr, run.stderr
+    done = commands.run([SYNCFMU, "simulate", path, "--fmus", DIST, "--out", tmp_path], expect=1)
+    assert "seed = 1099511627776 does not fit an FMI 2.0 Integer (32 bits)" in done.stderr, done.stderr

@@ -5,7 +5,6 @@ through the writer), and the TOML run of the fmpy master."""
 import json
 import os
 import shutil
-import subprocess
 import tomllib
 import zipfile
 
@@ -15,6 +14,7 @@ from fmpy.ssp import ssd as fmpy_ssd
 from fmpy.ssp.simulation import simulate_ssp
 from lxml import etree
 
+import commands
 from conftest import DIST, GAINS, REPO, SCENARIOS
 from syncfmu import FIELDS, all_scenarios, load_scenario, run, ssp
 
@@ -29,8 +29,7 @@ def archives(tmp_path_factory):
         pytest.fail(f"{SYNCFMU} is missing: tools/scripts/test.sh builds it with cargo test --release")
     out = tmp_path_factory.mktemp("ssp")
     for name in all_scenarios():
-        subprocess.run([str(SYNCFMU), "ssp", name, "--fmus", str(DIST), "--out", str(out / f"{name}.ssp")],
-                       check=True, capture_output=True)
+        commands.run([SYNCFMU, "ssp", name, "--fmus", DIST, "--out", out / f"{name}.ssp"])
     return out
 
 

@@ -1,19 +1,18 @@
 //! `syncfmu batch`: a bad case file is refused before anything runs, naming the file and the field.
 
-use std::process::Command;
+mod common;
 
-fn batch(name: &str, text: &str) -> (i32, String, std::path::PathBuf) {
+/// Runs `syncfmu batch` on a case file of `text`, which it must refuse (exit 1): its stderr and the output
+/// path it was given.
+fn batch(name: &str, text: &str) -> (String, std::path::PathBuf) {
     let dir = std::env::temp_dir().join(format!("syncfmu-batch-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let cases = dir.join("cases.json");
     std::fs::write(&cases, text).unwrap();
     let out = dir.join("rows.parquet");
     // No FMUs in this folder: a case file that passes the checks fails on the missing FMUs instead.
-    let output = Command::new(env!("CARGO_BIN_EXE_syncfmu"))
-        .args(["batch", cases.to_str().unwrap(), "--out", out.to_str().unwrap(), "--fmus", dir.to_str().unwrap()])
-        .output()
-        .unwrap();
-    (output.status.code().unwrap_or(-1), String::from_utf8_lossy(&output.stderr).into(), out)
+    let args = ["batch", cases.to_str().unwrap(), "--out", out.to_str().unwrap(), "--fmus", dir.to_str().unwrap()];
+    (common::run_syncfmu(1, &args).stderr, out)
 }
 
 #[test]
@@ -46,8 +45,7 @@ fn bad_case_files_name_the_field() {
         (r#"{"case": []}"#, "unknown field `case`"),
     ];
     for (text, expected) in cases {
-        let (code, err, out) = batch("bad", text);
-        assert_eq!(code, 1, "{text}: {err}");
+        let (err, out) = batch("bad", text);
         assert!(err.contains("cases.json") && err.contains(expected), "{text}:\n{err}\nexpected {expected:?}");
         assert!(!out.exists(), "{text}: nothing is written");
     }
@@ -55,8 +53,7 @@ fn bad_case_files_name_the_field() {
 
 #[test]
 fn a_good_case_file_gets_as_far_as_the_fmus() {
-    let (code, err, _) = batch("good", r#"{"cases": [{"scenario": "s1", "comm_step": 0.02, "law": {"alpha0": 0.5}}]}"#);
-    assert_eq!(code, 1);
+    let (err, _) = batch("good", r#"{"cases": [{"scenario": "s1", "comm_step": 0.02, "law": {"alpha0": 0.5}}]}"#);
     assert!(err.contains("UnifiedChaoticSystem.fmu is missing"), "{err}");
 }
 
@@ -72,15 +69,13 @@ fn a_step_policy_that_needs_the_h_star_table_names_the_gain_file_and_field() {
     let p = path.to_str().unwrap();
     // The fixed policy needs no table; certified and adaptive do.
     let fixed = format!(r#"{{"cases": [{{"scenario": "s1", "gains": "{p}", "step_policy": "fixed"}}]}}"#);
-    let (code, err, _) = batch("nocert", &fixed);
-    assert_eq!(code, 1);
+    let (err, _) = batch("nocert", &fixed);
     assert!(err.contains("UnifiedChaoticSystem.fmu is missing"), "{err}");
     for policy in ["certified", "adaptive"] {
         let text = format!(
             r#"{{"cases": [{{"scenario": "s1"}}, {{"scenario": "s1", "gains": "{p}", "step_policy": "{policy}"}}]}}"#
         );
-        let (code, err, out) = batch("nocert", &text);
-        assert_eq!(code, 1, "{err}");
+        let (err, out) = batch("nocert", &text);
         let expected = format!("cases[1].step_policy = \"{policy}\": gain file {p}: field \"sampled_certificate\"");
         assert!(err.contains(&expected), "{err}\nexpected {expected:?}");
         assert!(!out.exists());
@@ -95,8 +90,7 @@ fn a_recorded_run_that_is_not_whole_rows_is_refused_naming_the_file() {
     let p = points.to_str().unwrap();
     let text = format!(r#"{{"cases": [{{"scenario": "s1", "recorded": {{"points": "{p}", "wall_time_s": 0.1}}}}]}}"#);
     // No FMUs in the batch's folder: a batch of recorded runs needs none, so the file itself is refused.
-    let (code, err, out) = batch("recorded", &text);
-    assert_eq!(code, 1, "{err}");
+    let (err, out) = batch("recorded", &text);
     assert!(err.contains(&format!("{p}: 192 bytes is not a whole number of rows of 16 f64")), "{err}");
     assert!(!out.exists());
 }

@@ -1,11 +1,7 @@
 //! The co-simulation commands answer bad requests with the file and field at fault and a non-zero exit.
 
-use std::process::Command;
-
-fn syncfmu(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_syncfmu")).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into())
-}
+mod common;
+use common::run_syncfmu;
 
 fn temp(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("syncfmu-cli-{}-{name}", std::process::id()));
@@ -15,8 +11,7 @@ fn temp(name: &str) -> std::path::PathBuf {
 
 #[test]
 fn unknown_scenario_lists_the_known_ones() {
-    let (code, err) = syncfmu(&["simulate", "s99"]);
-    assert_eq!(code, 1, "{err}");
+    let err = run_syncfmu(1, &["simulate", "s99"]).stderr;
     assert!(err.contains("no scenario \"s99\""), "{err}");
     assert!(err.contains("s1"), "{err}");
 }
@@ -24,8 +19,7 @@ fn unknown_scenario_lists_the_known_ones() {
 #[test]
 fn missing_fmus_say_how_to_make_them() {
     let dir = temp("nofmus");
-    let (code, err) = syncfmu(&["simulate", "s1", "--fmus", dir.to_str().unwrap()]);
-    assert_eq!(code, 1);
+    let err = run_syncfmu(1, &["simulate", "s1", "--fmus", dir.to_str().unwrap()]).stderr;
     assert!(err.contains("UnifiedChaoticSystem.fmu is missing: run `cargo syncfmu package"), "{err}");
 }
 
@@ -35,15 +29,13 @@ fn bad_scenario_file_names_file_and_field() {
     let path = dir.join("bad.toml");
     let good = std::fs::read_to_string(syncfmu::cosim::scenario::scenario_dir().join("s1.toml")).unwrap();
     std::fs::write(&path, good.replace("comm_step = 0.001", "comm_step = -0.001")).unwrap();
-    let (code, err) = syncfmu(&["simulate", path.to_str().unwrap()]);
-    assert_eq!(code, 1);
+    let err = run_syncfmu(1, &["simulate", path.to_str().unwrap()]).stderr;
     assert!(
         err.contains("bad.toml") && err.contains("field \"comm_step\" = -0.001 must be a positive number"),
         "{err}"
     );
     std::fs::write(&path, good.replace("duration = 30.0\n", "")).unwrap();
-    let (code, err) = syncfmu(&["simulate", path.to_str().unwrap()]);
-    assert_eq!(code, 1);
+    let err = run_syncfmu(1, &["simulate", path.to_str().unwrap()]).stderr;
     assert!(err.contains("bad.toml") && err.contains("duration"), "{err}");
 }
 
@@ -52,31 +44,25 @@ fn bad_gain_file_names_file_and_field() {
     let dir = temp("badgains");
     let path = dir.join("gains.json");
     std::fs::write(&path, r#"{"format": "something-else"}"#).unwrap();
-    let (code, err) = syncfmu(&["verify-gains", path.to_str().unwrap()]);
-    assert_eq!(code, 1);
+    let err = run_syncfmu(1, &["verify-gains", path.to_str().unwrap()]).stderr;
     assert!(err.contains("gains.json"), "{err}");
     assert!(err.contains("missing field `k`"), "{err}");
     std::fs::write(&path, r#"{"format": "syncfmu-gains/1", "k": [1, "x", 3]}"#).unwrap();
-    let (code, err) = syncfmu(&["package", "--gains", path.to_str().unwrap(), "--out", dir.to_str().unwrap()]);
-    assert_eq!(code, 1);
+    let err = run_syncfmu(1, &["package", "--gains", path.to_str().unwrap(), "--out", dir.to_str().unwrap()]).stderr;
     assert!(err.contains("gains.json: field \"k[1]\": invalid type: string \"x\""), "{err}");
 }
 
 #[test]
 fn every_command_has_help() {
     for command in ["package", "describe", "design", "verify-gains", "simulate", "batch", "reproduce"] {
-        let out = Command::new(env!("CARGO_BIN_EXE_syncfmu")).args([command, "--help"]).output().unwrap();
-        assert!(out.status.success(), "{command}");
-        assert!(String::from_utf8_lossy(&out.stdout).contains("Usage: syncfmu"), "{command}");
+        let out = run_syncfmu(0, &[command, "--help"]).stdout;
+        assert!(out.contains("Usage: syncfmu"), "{command}: {out}");
     }
 }
 
 #[test]
 fn option_values_are_the_names_the_library_enums_give_themselves() {
-    let help = |command: &str| {
-        let out = Command::new(env!("CARGO_BIN_EXE_syncfmu")).args([command, "--help"]).output().unwrap();
-        String::from_utf8_lossy(&out.stdout).into_owned()
-    };
+    let help = |command: &str| run_syncfmu(0, &[command, "--help"]).stdout;
     let simulate = help("simulate");
     assert!(simulate.contains("[possible values: fixed, certified, adaptive]"), "{simulate}");
     assert!(simulate.contains("[default: cs] [possible values: cs, me]"), "{simulate}");
@@ -84,8 +70,7 @@ fn option_values_are_the_names_the_library_enums_give_themselves() {
     let design = help("design");
     assert!(design.contains("- box:     The paper's: the 2^5 = 32 min/max combinations"), "{design}");
     assert!(design.contains("- segment: Exact: A is affine in alpha"), "{design}");
-    let (code, err) = syncfmu(&["verify-gains", "--k", "1,2,3", "--polytope", "cube"]);
-    assert_eq!(code, 2);
+    let err = run_syncfmu(2, &["verify-gains", "--k", "1,2,3", "--polytope", "cube"]).stderr;
     assert!(
         err.contains("invalid value 'cube' for '--polytope <POLYTOPE>'\n  [possible values: box, segment]"),
         "{err}"

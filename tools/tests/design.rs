@@ -1,7 +1,8 @@
 //! Gain design: each objective meets its own constraints, certificates survive the independent check,
 //! the paper's figures are reproduced, and the command line answers bad requests clearly.
 
-use std::process::Command;
+mod common;
+use common::run_syncfmu;
 use syncfmu::design::error_dynamics::{alpha_grid, Polytope};
 use syncfmu::design::gain_file::GainFile;
 use syncfmu::design::held_loop::{error_norms, settling_time, S1};
@@ -129,15 +130,6 @@ fn gain_file_json_round_trip() {
     std::fs::remove_dir_all(dir).unwrap();
 }
 
-fn syncfmu(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_syncfmu")).args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
-
 #[test]
 fn shipped_default_comes_from_the_command_its_file_records() {
     let root = syncfmu::models::workspace_root();
@@ -148,8 +140,7 @@ fn shipped_default_comes_from_the_command_its_file_records() {
     let out_at = options.iter().position(|&w| w == "--out").expect("the command names its output");
     let mut args = options.to_vec();
     args[out_at + 1] = path.to_str().unwrap();
-    let (code, _, err) = syncfmu(&args);
-    assert_eq!(code, 0, "{err}");
+    run_syncfmu(0, &args);
     let again = GainFile::read(&path).unwrap();
     std::fs::remove_file(&path).ok();
     for (a, b) in again.k.iter().zip(&shipped.k) {
@@ -160,8 +151,7 @@ fn shipped_default_comes_from_the_command_its_file_records() {
 #[test]
 fn infeasible_request_exits_3_and_writes_nothing() {
     let path = std::env::temp_dir().join(format!("syncfmu-infeasible-{}.json", std::process::id()));
-    let (code, _, err) = syncfmu(&["design", "--comm-step", "0.1", "--out", path.to_str().unwrap()]);
-    assert_eq!(code, 3, "{err}");
+    let err = run_syncfmu(3, &["design", "--comm-step", "0.1", "--out", path.to_str().unwrap()]).stderr;
     assert!(err.contains("infeasible"), "{err}");
     assert!(err.contains("nothing was written"));
     assert!(!path.exists());
@@ -178,23 +168,20 @@ fn bad_command_line_values_are_named() {
         (&["verify-gains", "/no/such/gains.json"], 1, "reading gain file /no/such/gains.json"),
     ];
     for (args, expected_code, expected) in cases {
-        let (code, _, err) = syncfmu(args);
-        assert_eq!(code, expected_code, "{args:?}: {err}");
+        let err = run_syncfmu(expected_code, args).stderr;
         assert!(err.contains(expected), "{args:?}: {err}");
     }
 }
 
 #[test]
 fn verify_gains_reports_the_papers_figures() {
-    let (code, out, err) = syncfmu(&["verify-gains", "--k", &format!("{},{},{}", PAPER_K[0], PAPER_K[1], PAPER_K[2])]);
-    assert_eq!(code, 0, "{err}");
+    let out = run_syncfmu(0, &["verify-gains", "--k", &format!("{},{},{}", PAPER_K[0], PAPER_K[1], PAPER_K[2])]).stdout;
     assert!(out.contains("certificate (box)          valid"), "{out}");
     assert!(out.contains("h_max (linear, ZOH)        3.507"), "{out}");
 }
 
 #[test]
 fn verify_gains_refuses_an_unstable_gain() {
-    let (code, _, err) = syncfmu(&["verify-gains", "--k", "0,0,0"]);
-    assert_eq!(code, 4, "{err}");
+    let err = run_syncfmu(4, &["verify-gains", "--k", "0,0,0"]).stderr;
     assert!(err.contains("no Lyapunov matrix certifies"), "{err}");
 }

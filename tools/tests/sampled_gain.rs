@@ -6,7 +6,6 @@
 //! S1 also at 20 ms (the aim for its S1 limit). At 20 ms S0 Chen-Lorenz-Lu diverges with this gain,
 //! and S1 from 22.5 ms (measured; not asserted).
 
-use std::process::Command;
 use syncfmu::cosim::scenario::Scenario;
 use syncfmu::design::gain_file::GainFile;
 use syncfmu::design::held_loop::error_norms_from;
@@ -30,8 +29,7 @@ fn shipped_sampled_gain_comes_from_the_command_its_file_records() {
     let out_at = options.iter().position(|&w| w == "--out").expect("the command names its output");
     let mut args = options.to_vec();
     args[out_at + 1] = path.to_str().unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_syncfmu")).args(&args).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    common::run_syncfmu(0, &args);
     let again = GainFile::read(&path).unwrap();
     std::fs::remove_file(&path).ok();
     // The search is deterministic (the same solves in the same order): only floating-point noise differs.

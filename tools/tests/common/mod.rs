@@ -60,3 +60,41 @@ pub fn visit_region(mut visit: impl FnMut(&[f64; 3], f64)) {
         }
     }
 }
+
+/// What a run of the `syncfmu` binary left: its exit code and both streams.
+pub struct Ran {
+    pub code: i32,
+    pub stdout: String,
+    pub stderr: String,
+}
+
+/// Runs the `syncfmu` binary under test with `args`. Unless it exits with `expect`, the test fails with the
+/// command line, the exit code and the command's stderr (and stdout), so that the failure says why.
+pub fn run_syncfmu(expect: i32, args: &[&str]) -> Ran {
+    run_syncfmu_with(expect, args, &[])
+}
+
+/// As [`run_syncfmu`], with these environment variables set for the command.
+pub fn run_syncfmu_with(expect: i32, args: &[&str], env: &[(&str, &str)]) -> Ran {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_syncfmu"))
+        .args(args)
+        .envs(env.iter().copied())
+        .output()
+        .unwrap_or_else(|e| panic!("starting syncfmu {}: {e}", args.join(" ")));
+    let ran = Ran {
+        code: out.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    };
+    assert!(
+        ran.code == expect,
+        "$ {}syncfmu {}\nexit code {} ({}), expected {expect}\n--- stderr ---\n{}\n--- stdout ---\n{}",
+        env.iter().map(|(k, v)| format!("{k}={v} ")).collect::<String>(),
+        args.join(" "),
+        ran.code,
+        out.status,
+        ran.stderr.trim_end(),
+        ran.stdout.trim_end()
+    );
+    ran
+}
