@@ -9,12 +9,13 @@ cd "$root"
 say() { printf 'setup: %s\n' "$*" >&2; }
 
 # Debian packages the project builds against: a C toolchain, BLAS/LAPACK for clarabel's SDP solver
-# (openblas-src links Debian's OpenBLAS instead of downloading one), and libclang for the bindgen run of
-# fmi-sys (the Rust co-simulation master's importer); binutils for objdump (the glibc check of the packaged
-# binaries); chromium, the browser tests/test_report_pages.py renders the report pages in (headless, driven by
-# the playwright Python package, which then downloads no browser of its own). The glibc 2.17 linker
-# (cargo-zigbuild and zig) comes as Python packages into .venv.
-apt_packages=(gcc pkg-config libopenblas-dev libgfortran-12-dev libclang-dev binutils chromium)
+# (Debian's OpenBLAS, linked by tools/build.rs), libzstd for the zip reader of the fmi crate (zstd-sys finds
+# it with pkg-config instead of compiling zstd), and libclang for the bindgen run of fmi-sys (the Rust
+# co-simulation master's importer); binutils for objdump (the glibc check of the packaged binaries); chromium,
+# the browser tests/test_report_pages.py renders the report pages in (headless, driven by the playwright
+# Python package, which then downloads no browser of its own). The glibc 2.17 linker (cargo-zigbuild and zig)
+# comes as Python packages into .venv.
+apt_packages=(gcc pkg-config libopenblas-dev libzstd-dev libclang-dev binutils chromium)
 python=${PYTHON:-python3}
 # Debian's own Python needs its venv module as a package; a pyenv or source build has it.
 if ! "$python" -c 'import ensurepip, venv' >/dev/null 2>&1; then
