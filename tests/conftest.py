@@ -68,5 +68,8 @@ def reproduced(tmp_path_factory):
     import commands
     syncfmu = REPO / "target" / "release" / "syncfmu"
     out = tmp_path_factory.mktemp("reproduce")
-    done = commands.run([syncfmu, "reproduce", "--out", out])
+    # With OPENBLAS_NUM_THREADS=1, as Dask's nanny left it in a process that had run a campaign (this suite's,
+    # before test_reproduce) and as clusters often set it: the design then gave a default K that differed from
+    # the shipped one in the ninth digit, and reproduce stopped for want of its h*(c) table.
+    done = commands.run([syncfmu, "reproduce", "--out", out], env={**os.environ, "OPENBLAS_NUM_THREADS": "1"})
     return out, done.stdout

@@ -148,6 +148,28 @@ fn shipped_default_comes_from_the_command_its_file_records() {
     }
 }
 
+/// The design's numbers do not depend on how many BLAS threads the environment asks for: clarabel's BLAS
+/// runs on one thread (design/lmi.rs). Before, OPENBLAS_NUM_THREADS=1 (which Dask's nanny leaves in the
+/// process that starts a campaign, as the suite's campaign tests did before test_reproduce) moved the default
+/// K by 1.3e-9 against the default's two threads, and `reproduce` then found no h*(c) table for it.
+#[test]
+fn the_design_is_the_same_whatever_blas_threads_the_environment_asks_for() {
+    let shipped = common::shipped_gain("default");
+    let words: Vec<&str> = shipped.command.split_whitespace().collect();
+    let options = words.strip_prefix(&["cargo", "syncfmu"]).expect("a cargo syncfmu command");
+    let out_at = options.iter().position(|&w| w == "--out").expect("the command names its output");
+    let mut ks = vec![];
+    for threads in ["1", "2", "4"] {
+        let path = std::env::temp_dir().join(format!("syncfmu-threads-{}-{threads}.json", std::process::id()));
+        let mut args = options.to_vec();
+        args[out_at + 1] = path.to_str().unwrap();
+        common::run_syncfmu_with(0, &args, &[("OPENBLAS_NUM_THREADS", threads)]);
+        ks.push(GainFile::read(&path).unwrap().k);
+        std::fs::remove_file(&path).ok();
+    }
+    assert!(ks.iter().all(|k| k == &ks[0]), "K by OPENBLAS_NUM_THREADS = 1, 2, 4: {ks:?}");
+}
+
 #[test]
 fn infeasible_request_exits_3_and_writes_nothing() {
     let path = std::env::temp_dir().join(format!("syncfmu-infeasible-{}.json", std::process::id()));

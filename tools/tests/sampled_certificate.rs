@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, Vector3};
 use syncfmu::design::sampled_lkf::{largest_step, Region, MASTER_BOX, MASTER_RATES, MASTER_SPEED, TABLE_DECAY};
 
 mod common;
-use common::{advance, default_k, visit_region, Uniform};
+use common::{advance, default_k, shipped_gain, visit_region, Uniform};
 
 #[test]
 fn master_stays_in_its_box_at_its_speeds() {
@@ -103,4 +103,18 @@ fn lyapunov_function_falls_at_every_communication_point_at_the_certified_step() 
             assert!(worst < 1.0, "c = {c}: largest V ratio {worst}");
         }
     }
+}
+
+/// `reproduce` takes a gain's h*(c) table from its shipped file when the table's certificates prove their
+/// steps for the K it designed again (tools/src/cli/reproduce.rs): equal to the shipped K up to the solver's
+/// tolerances, not digit for digit. A K moved by 1e-8 keeps every certificate; another gain keeps none.
+#[test]
+fn a_shipped_table_holds_for_its_gain_designed_again_and_not_for_another() {
+    let default = shipped_gain("default");
+    let table = default.sampled_certificate.as_ref().expect("default.json carries its h*(c) table");
+    assert!(table.holds_for(&default.k));
+    let moved = default.k.map(|x| x * (1.0 + 1e-8));
+    assert!(table.holds_for(&moved), "K {:?}", moved);
+    let paper = shipped_gain("paper").k;
+    assert!(!table.holds_for(&paper), "the default's table proves nothing for the paper's K");
 }

@@ -15,6 +15,7 @@ use syncfmu::cosim::scenario::{ms_label, paper_runs, Interface, PaperRun, Scenar
 use syncfmu::cosim::step_policy::{StepPolicy, StepRule};
 use syncfmu::design::gain_file::GainFile;
 use syncfmu::design::paper;
+use syncfmu::design::sampled_lkf::SampledCertificate;
 use syncfmu::models::{self, Packaging};
 use syncfmu::report::{self, plots::thin, PolicyRun, Report, RunRecord, SweepPoint};
 
@@ -91,13 +92,21 @@ fn designed_gains(out: &std::path::Path) -> Result<Vec<(String, GainFile)>> {
         if g.predicted_limit.is_none() {
             g.predicted_limit = Some(syncfmu::design::transverse_exponent::Prediction::of(&g.k, g.h_max_s));
         }
-        // The held loop's h*(c) table takes minutes of solves: taken from the shipped gain file when its K
-        // is this one (`cargo syncfmu certify-sampled` writes it there).
+        // The held loop's h*(c) table takes minutes of solves: taken from the shipped gain file (`cargo syncfmu
+        // certify-sampled` writes it there) when its certificates prove their steps for this K too. A design
+        // run again agrees with the shipped K to the solver's tolerances only (the last digits move with the
+        // build and the CPU's BLAS kernels), so the certificates are checked again, not the digits compared.
+        // Otherwise the table is found again for this K.
         let shipped = GainFile::read(&models::workspace_root().join("tools/gains").join(format!("{name}.json")));
-        if let Ok(shipped) = shipped {
-            if shipped.k.iter().zip(&g.k).all(|(a, b)| (a - b).abs() <= 1e-9 * a.abs().max(1.0)) {
-                g.sampled_certificate = shipped.sampled_certificate;
-            }
+        let Some(table) = shipped.ok().and_then(|s| s.sampled_certificate) else { continue };
+        if table.holds_for(&g.k) {
+            g.sampled_certificate = Some(table);
+        } else {
+            eprintln!(
+                "the shipped h*(c) table of the {name} gain does not hold for K = {:?}: finding it again ...",
+                g.k
+            );
+            g.sampled_certificate = Some(SampledCertificate::of(&g.k, table.decay_rate));
         }
     }
     for (name, g) in &gains {

@@ -138,6 +138,22 @@ impl Solution {
     }
 }
 
+extern "C" {
+    /// OpenBLAS's thread count for its own calls (Debian's libopenblas, linked by tools/build.rs).
+    fn openblas_set_num_threads(threads: std::ffi::c_int);
+}
+
+/// clarabel's BLAS and LAPACK calls run on the calling thread alone. Its matrices here are small (the SDPs
+/// have a few dozen variables), where OpenBLAS's worker threads only cost: on two cores under load, a design
+/// took 0.40 s of wall time (median of 8) against 0.65 s with OpenBLAS's default of one thread per core, and
+/// up to 2.4 s when the machine's other work delayed a worker (tools/gains/default.json's command, BENCHMARKS.md).
+/// One thread also makes every result independent of the machine's core count.
+fn one_blas_thread() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    // SAFETY: a plain setter of OpenBLAS, with no pointer; called before this process's first BLAS call.
+    ONCE.call_once(|| unsafe { openblas_set_num_threads(1) });
+}
+
 thread_local! {
     static SOLVES: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
 }
@@ -226,6 +242,7 @@ impl Sdp {
     }
 
     pub fn solve(&self) -> Solution {
+        one_blas_thread();
         let n = self.variables;
         let (mut rows, mut cols, mut vals, mut b, mut cones) = (vec![], vec![], vec![], vec![], vec![]);
         let mut row0 = 0;

@@ -1,6 +1,6 @@
 //! The h*(c) table a gain file carries: the largest certified step per decade of the error level.
 
-use super::conditions::Certificate;
+use super::conditions::{check, Certificate};
 use super::region::{Region, MASTER_BOX, MASTER_RATES};
 use super::search::largest_step_from;
 
@@ -101,6 +101,17 @@ impl SampledCertificate {
             s.push_str(&format!("  {:<26} h* = {h:<12} {detail}\n", format!("  c = {:e}", l.c)));
         }
         s
+    }
+
+    /// Whether every certificate of the table proves its step for the gain `k` too (the nalgebra [`check`] on
+    /// the held loop of `k` at each level): a table found for a gain equal to `k` up to the design's rounding
+    /// (the solver's tolerances) holds for `k` itself, or this says it does not.
+    pub fn holds_for(&self, k: &[f64; 3]) -> bool {
+        self.levels.iter().all(|l| match (&l.h_star_s, &l.certificate) {
+            (Some(h), Some(cert)) => cert.h == *h && check(k, &Region::held_loop(k, l.c), cert) < 0.0,
+            (None, None) => true,
+            _ => false,
+        })
     }
 
     /// h*(c) at the error level c: the smallest tabulated level at or above c that is certified.
