@@ -120,15 +120,48 @@ pub fn describe_binary(library: &Path) -> Result<Description> {
     })
 }
 
+/// An exclusive flock(2) on a file, held until dropped (closing the file releases it).
+struct Locked {
+    _file: std::fs::File,
+}
+
+impl Locked {
+    fn open(path: &Path) -> Result<Self> {
+        use std::os::fd::AsRawFd;
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(path)
+            .with_context(|| format!("opening the lock file {}", path.display()))?;
+        // SAFETY: flock on a descriptor this File owns and keeps open for the lock's lifetime.
+        if unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX) } != 0 {
+            bail!("locking {}: {}", path.display(), std::io::Error::last_os_error());
+        }
+        Ok(Locked { _file: file })
+    }
+}
+
+/// Two packagers of one workspace at once (`reproduce` beside `package`, or two test processes) build the
+/// same model into the same file of target/ with their own gains: each holds this lock from its build until
+/// it has read the binary, or one would zip (or fail to load) the binary the other just linked.
+fn lock_target_dir() -> Result<Locked> {
+    let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| workspace_root().join("target"), PathBuf::from);
+    std::fs::create_dir_all(&target).with_context(|| format!("creating {}", target.display()))?;
+    Locked::open(&target.join("syncfmu-package.lock"))
+}
+
 /// Writes `<out>/<identifier>.fmu` and returns its path.
 pub fn package(fmu: &Fmu, packaging: &Packaging, out: &Path) -> Result<PathBuf> {
+    let lock = lock_target_dir()?;
     let library = build_binary(fmu, packaging)?;
     let mut description = describe_binary(&library)?;
+    let binary = std::fs::read(&library).with_context(|| format!("reading {}", library.display()))?;
+    drop(lock);
     description.extra = (fmu.extra_files)(packaging)?;
     let (platform, suffix) = platform()?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let path = out.join(format!("{}.fmu", fmu.identifier));
-    let binary = std::fs::read(&library).with_context(|| format!("reading {}", library.display()))?;
     let mut entries: Vec<(String, Vec<u8>)> = vec![
         ("modelDescription.xml".into(), description.model_description.into_bytes()),
         (format!("binaries/{platform}/{}.{suffix}", fmu.identifier), binary),
