@@ -4,5 +4,5 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 cd "$root"
-tools/scripts/setup.sh
+tools/scripts/setup.sh --tests
 cargo syncfmu package --out dist >/dev/null

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up this checkout on a fresh Debian 12 machine (as root) or checks that it is set up: the Debian
-# packages the build needs, the Rust toolchain, and the pinned Python environment in .venv.
-# Safe to run again: it installs only what is missing.
+# packages the build needs, the Rust toolchain, and the pinned Python environment in .venv (the main
+# command's packages; with --tests, the test suite's as well). Safe to run again: it installs only what is
+# missing.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 cd "$root"
@@ -11,11 +12,13 @@ say() { printf 'setup: %s\n' "$*" >&2; }
 # Debian packages the project builds against: a C toolchain, BLAS/LAPACK for clarabel's SDP solver
 # (Debian's OpenBLAS, linked by tools/build.rs), libzstd for the zip reader of the fmi crate (zstd-sys finds
 # it with pkg-config instead of compiling zstd), and libclang for the bindgen run of fmi-sys (the Rust
-# co-simulation master's importer); binutils for objdump (the glibc check of the packaged binaries); chromium,
-# the browser tests/test_report_pages.py renders the report pages in (headless, driven by the playwright
-# Python package, which then downloads no browser of its own). The glibc 2.17 linker (cargo-zigbuild and zig)
-# comes as Python packages into .venv.
-apt_packages=(gcc pkg-config libopenblas-dev libzstd-dev libclang-dev binutils chromium)
+# co-simulation master's importer); binutils for objdump (the glibc check of the packaged binaries); with
+# --tests, chromium, the browser tests/test_report_pages.py renders the report pages in (headless, driven by
+# the playwright Python package, which then downloads no browser of its own). The glibc 2.17 linker
+# (cargo-zigbuild and zig) comes as Python packages into .venv.
+apt_packages=(gcc pkg-config libopenblas-dev libzstd-dev libclang-dev binutils)
+with_tests=$([ "${1:-}" = "--tests" ] && echo yes || true)
+[ -n "$with_tests" ] && apt_packages+=(chromium)
 python=${PYTHON:-python3}
 # Debian's own Python needs its venv module as a package; a pyenv or source build has it.
 if ! "$python" -c 'import ensurepip, venv' >/dev/null 2>&1; then
@@ -44,16 +47,31 @@ for component in rustfmt clippy; do
     fi
 done
 
-# The Python environment: rebuilt whenever tests/requirements.txt changes.
-requirements="$root/tests/requirements.txt"
-stamp="$root/.venv/.requirements.txt"
-if [ ! -x "$root/.venv/bin/python" ] || ! cmp -s "$requirements" "$stamp"; then
-    say "creating .venv with the pinned packages of tests/requirements.txt"
+# --- The Python environment (.venv): the main command's packages (tools/requirements.txt: the campaign's Dask
+# and the glibc 2.17 linker), and with --tests the test suite's too (tests/requirements.txt, which includes
+# them): main.sh does without numba, pytest, ruff, mypy, playwright and the rest. A set is installed when missing;
+# when an installed set's file changes, .venv is made anew. Each installed file is kept in .venv as its stamp.
+sets=(tools/requirements.txt)
+[ -n "$with_tests" ] && sets+=(tests/requirements.txt)
+stamp_of() { echo "$root/.venv/.installed-$(echo "$1" | tr / -)"; }
+for set in tools/requirements.txt tests/requirements.txt; do
+    if [ -e "$(stamp_of "$set")" ] && ! cmp -s "$root/$set" "$(stamp_of "$set")"; then
+        say "$set changed: making .venv anew"
+        rm -rf "$root/.venv"
+    fi
+done
+if [ ! -x "$root/.venv/bin/python" ] || [ ! -e "$(stamp_of tools/requirements.txt)" ]; then
     rm -rf "$root/.venv"
     "$python" -m venv "$root/.venv"
-    "$root/.venv/bin/python" -m pip install --quiet --disable-pip-version-check -r "$requirements"
-    cp "$requirements" "$stamp"
 fi
+for set in "${sets[@]}"; do
+    if [ ! -e "$(stamp_of "$set")" ]; then
+        say "installing the pinned packages of $set into .venv"
+        "$root/.venv/bin/python" -m pip install --quiet --disable-pip-version-check -r "$root/$set"
+        cp "$root/$set" "$(stamp_of "$set")"
+    fi
+done
+# --- end of the Python environment
 
 # The syncfmu package (python/), editable: the tests, the campaigns and their Dask workers import it. Again
 # when it points at another checkout or the workspace version changes (Cargo.toml: the package's version).

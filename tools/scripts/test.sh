@@ -4,7 +4,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 cd "$root"
-tools/scripts/setup.sh
+tools/scripts/setup.sh --tests
 export PATH="$HOME/.cargo/bin:$PATH"
 
 # Formatting and lints first: they are the cheapest to fail. --all-features compiles each model's exported
