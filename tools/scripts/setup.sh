@@ -51,6 +51,8 @@ done
 # and the glibc 2.17 linker), and with --tests the test suite's too (tests/requirements.txt, which includes
 # them): main.sh does without numba, pytest, ruff, mypy, playwright and the rest. A set is installed when missing;
 # when an installed set's file changes, .venv is made anew. Each installed file is kept in .venv as its stamp.
+# uv installs them (pinned in tools/requirements.txt, itself installed by pip): on a loaded 2-core machine the
+# main set took pip 41 s of CPU (15 min of wall time) and uv 4 s (19 s, its cache empty).
 sets=(tools/requirements.txt)
 [ -n "$with_tests" ] && sets+=(tests/requirements.txt)
 stamp_of() { echo "$root/.venv/.installed-$(echo "$1" | tr / -)"; }
@@ -63,11 +65,13 @@ done
 if [ ! -x "$root/.venv/bin/python" ] || [ ! -e "$(stamp_of tools/requirements.txt)" ]; then
     rm -rf "$root/.venv"
     "$python" -m venv "$root/.venv"
+    "$root/.venv/bin/python" -m pip install --quiet --disable-pip-version-check \
+        "$(grep -m1 '^uv==' "$root/tools/requirements.txt")"
 fi
 for set in "${sets[@]}"; do
     if [ ! -e "$(stamp_of "$set")" ]; then
         say "installing the pinned packages of $set into .venv"
-        "$root/.venv/bin/python" -m pip install --quiet --disable-pip-version-check -r "$root/$set"
+        "$root/.venv/bin/uv" pip install --quiet --python "$root/.venv/bin/python" -r "$root/$set"
         cp "$root/$set" "$(stamp_of "$set")"
     fi
 done
