@@ -118,7 +118,7 @@ def assert_each_row_reruns_alone(rows: pd.DataFrame, tmp_path):
     (step policy included), bit for bit: the figures recomputed from the simulate CSV by their definitions."""
     for row in rows.to_dict("records"):
         out = tmp_path / f"case{row['id']}"
-        commands.run([SYNCFMU, *report.rerun_args(row), "--out", out, "--fmus", DIST])
+        done = commands.run([SYNCFMU, *report.rerun_args(row), "--out", out, "--fmus", DIST])
         (csv_path,) = out.glob("*.csv")
         csv = read_csv(csv_path)
         if row["step_policy"] == "fixed":
