@@ -9,6 +9,45 @@ import pytest
 from syncfmu.fmus import Extracted
 
 REPO = pathlib.Path(__file__).resolve().parent.parent
+# Files whose tests co-simulate the same (scenario, gains, h) through fmpy, cached for the session
+# (`simulate`): their tests of one scenario share a worker.
+SHARED_RUNS = {"test_scenarios.py", "test_cross_importer.py", "test_ssp.py"}
+# The longest groups (minutes each on two cores), started first so that no worker is left with one at the end.
+LONGEST = ["test_reproduce.py", "test_campaign.py", "test_continuous.py"]
+
+
+def pytest_collection_modifyitems(items):
+    """tools/scripts/test.sh runs the suite on every core (pytest-xdist, `--dist loadgroup`): each file's
+    tests on one worker, as they share module fixtures, except in SHARED_RUNS, where the tests of one scenario
+    share a worker and its cached fmpy runs. No test depends on which worker runs it or on what ran before it
+    there."""
+    for item in items:
+        item.add_marker(pytest.mark.xdist_group(group_of(item)))
+    items.sort(key=lambda item: LONGEST.index(item.path.name) if item.path.name in LONGEST else len(LONGEST))
+
+
+def group_of(item) -> str:
+    params = getattr(item, "callspec", None)
+    if item.path.name in SHARED_RUNS and params is not None and "name" in params.params:
+        return f"scenario {params.params['name']}"
+    return item.path.name
+
+
+def pytest_terminal_summary(terminalreporter):
+    """Each file's time, its tests' setup, call and teardown added up (BENCHMARKS.md's split of the suite);
+    a file's groups ran on one worker each."""
+    totals: dict[str, float] = {}
+    for reports in terminalreporter.stats.values():
+        for r in reports:
+            if isinstance(r, pytest.TestReport):
+                name = r.nodeid.split("::")[0].rsplit("/", 1)[-1]
+                totals[name] = totals.get(name, 0.0) + r.duration
+    if totals:
+        terminalreporter.section("time by file")
+        for name, seconds in sorted(totals.items(), key=lambda kv: -kv[1]):
+            terminalreporter.write_line(f"{seconds:8.1f} s  {name}")
+
+
 DIST = pathlib.Path(os.environ.get("SYNCFMU_DIST", REPO / "dist"))
 # The shared files, read by the tests from the repository itself (references: not through the package).
 SCENARIOS = REPO / "tests" / "scenarios"
