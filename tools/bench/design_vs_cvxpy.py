@@ -3,6 +3,7 @@ solvers CLARABEL and SCS, timed against `syncfmu design` (the whole process). Ea
 with numpy's eigenvalues. Run: tools/bench/design_vs_cvxpy.sh"""
 
 import itertools
+import resource
 import statistics
 import subprocess
 import sys
@@ -49,17 +50,34 @@ def median_seconds(f, runs=RUNS):
     return statistics.median(times)
 
 
+def whole_process(args, runs):
+    """A command's wall and CPU times (user + system, the figure a loaded machine inflates least) over
+    `runs` whole processes: (wall median, CPU min, CPU median) in seconds."""
+    walls, cpus = [], []
+    for _ in range(runs):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t0 = time.perf_counter()
+        subprocess.run(args, check=True, capture_output=True)
+        walls.append(time.perf_counter() - t0)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    return statistics.median(walls), min(cpus), statistics.median(cpus)
+
+
 def main():
     syncfmu = sys.argv[1] if len(sys.argv) > 1 else "target/release/syncfmu"
-    print(f"box feasibility LMI, 32 vertices; medians of {RUNS} runs")
-    rust = median_seconds(lambda: subprocess.run([syncfmu, "design"], check=True, capture_output=True))
-    print(f"  syncfmu design (whole process: solve, independent check, poles, h_max): {rust * 1e3:8.1f} ms")
+    print(f"box feasibility LMI, 32 vertices; {RUNS} runs of syncfmu, 5 of each Python process; "
+          f"load average {' '.join(open('/proc/loadavg').read().split()[:3])}")
+    wall, cpu_min, cpu = whole_process([syncfmu, "design"], RUNS)
+    print(f"  syncfmu design (whole process: solve, independent check, poles, h_max): wall median "
+          f"{wall * 1e3:7.1f} ms, CPU min / median {cpu_min * 1e3:6.1f} / {cpu * 1e3:6.1f} ms")
     for solver in ["CLARABEL", "SCS"]:
         k, worst = solve(solver)
         inproc = median_seconds(lambda: solve(solver))
-        cold = median_seconds(lambda: subprocess.run(
-            [sys.executable, __file__, "--once", solver], check=True, capture_output=True), runs=5)
-        print(f"  cvxpy + {solver:8} in process: {inproc * 1e3:8.1f} ms; whole python process: {cold * 1e3:8.1f} ms;"
+        py_wall, py_cpu_min, py_cpu = whole_process([sys.executable, __file__, "--once", solver], 5)
+        print(f"  cvxpy + {solver:8} in process: {inproc * 1e3:7.1f} ms; whole python process: wall median "
+              f"{py_wall * 1e3:7.1f} ms, CPU min / median {py_cpu_min * 1e3:6.0f} / {py_cpu * 1e3:6.0f} ms "
+              f"({py_cpu / cpu:.0f}x syncfmu's CPU, {py_wall / wall:.0f}x its wall);"
               f" K = {np.array2string(k, precision=3)}, worst vertex eigenvalue {worst:+.3e}")
 
 
