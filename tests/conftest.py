@@ -12,6 +12,8 @@ REPO = pathlib.Path(__file__).resolve().parent.parent
 # Files whose tests co-simulate the same (scenario, gains, h) through fmpy, cached for the session
 # (`simulate`): their tests of one scenario share a worker.
 SHARED_RUNS = {"test_scenarios.py", "test_cross_importer.py", "test_ssp.py"}
+# Files that read another file's session run, and share its worker: the report pages of `reproduced`.
+WITH = {"test_report_pages.py": "test_reproduce.py"}
 # The longest groups (minutes each on two cores), started first so that no worker is left with one at the end.
 LONGEST = ["test_reproduce.py", "test_campaign.py", "test_continuous.py"]
 
@@ -19,18 +21,18 @@ LONGEST = ["test_reproduce.py", "test_campaign.py", "test_continuous.py"]
 def pytest_collection_modifyitems(items):
     """tools/scripts/test.sh runs the suite on every core (pytest-xdist, `--dist loadgroup`): each file's
     tests on one worker, as they share module fixtures, except in SHARED_RUNS, where the tests of one scenario
-    share a worker and its cached fmpy runs. No test depends on which worker runs it or on what ran before it
+    share a worker and its cached fmpy runs, and the files of WITH go with the file named. No test depends on which worker runs it or on what ran before it
     there."""
     for item in items:
         item.add_marker(pytest.mark.xdist_group(group_of(item)))
-    items.sort(key=lambda item: LONGEST.index(item.path.name) if item.path.name in LONGEST else len(LONGEST))
+    items.sort(key=lambda item: LONGEST.index(group_of(item)) if group_of(item) in LONGEST else len(LONGEST))
 
 
 def group_of(item) -> str:
     params = getattr(item, "callspec", None)
     if item.path.name in SHARED_RUNS and params is not None and "name" in params.params:
         return f"scenario {params.params['name']}"
-    return item.path.name
+    return WITH.get(item.path.name, item.path.name)
 
 
 def pytest_terminal_summary(terminalreporter):

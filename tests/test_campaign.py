@@ -445,8 +445,8 @@ def test_the_built_in_campaigns_by_name_and_the_console_script(tmp_path):
     with pytest.raises(spec.CampaignError, match="campaign nothing: No such file"):
         spec.load("nothing")
     script = pathlib.Path(sys.executable).parent / "syncfmu-campaign"
-    done = subprocess.run([str(script), "run", "nothing"], capture_output=True, text=True, cwd=tmp_path)
-    assert done.returncode == 1 and "campaign: error: campaign nothing: No such file" in done.stderr, done.stderr
+    done = commands.run([script, "run", "nothing"], cwd=tmp_path, expect=1)
+    assert "campaign: error: campaign nothing: No such file" in done.stderr, done.stderr
 
 
 def free_port() -> int:

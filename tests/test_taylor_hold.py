@@ -14,11 +14,12 @@ numbers (fmi2GetRealOutputDerivatives, fmi2SetRealInputDerivatives) are not wire
 
 import math
 import pathlib
-import subprocess
 
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
+
+import commands
 
 REPO = pathlib.Path(__file__).resolve().parent.parent
 # The highest order the controller gives and the plant integrates (fmu-controller/src/jet.rs MAX_ORDER,
@@ -38,14 +39,8 @@ GAINS = {
 
 def rust_example(package: str, name: str, lines: list[str]) -> list[list[float]]:
     """Runs a workspace example on the given input lines; its stderr is shown when it fails."""
-    done = subprocess.run(
-        ["cargo", "run", "--release", "--quiet", "-p", package, "--example", name],
-        input="\n".join(lines) + "\n",
-        capture_output=True,
-        text=True,
-        cwd=REPO,
-    )
-    assert done.returncode == 0, f"{package} example {name} failed:\n{done.stderr}"
+    done = commands.run(["cargo", "run", "--release", "--quiet", "-p", package, "--example", name],
+                        input="\n".join(lines) + "\n", cwd=REPO)
     return [[float(x) for x in line.split()] for line in done.stdout.splitlines()]
 
 

@@ -14,7 +14,6 @@ afresh in a new environment would cost a minute here."""
 import os
 import pathlib
 import re
-import subprocess
 import sys
 import tarfile
 import tomllib
@@ -24,6 +23,7 @@ import numpy as np
 import pytest
 
 import syncfmu
+from commands import run
 from conftest import DIST, REPO
 
 SYNCFMU = REPO / "target" / "release" / "syncfmu"
@@ -33,14 +33,6 @@ REQUIREMENTS = REPO / "tests" / "requirements.txt"
 VERSION = tomllib.loads((REPO / "Cargo.toml").read_text())["workspace"]["package"]["version"]
 # The repository's files the wheel carries a copy of (python/src/syncfmu/shared.py).
 SHARED = syncfmu.shared.SHARED
-
-
-def run(command: list, **options) -> subprocess.CompletedProcess:
-    """Runs a command; on failure the assertion shows its exit status, stdout and stderr."""
-    done = subprocess.run([str(c) for c in command], capture_output=True, text=True, **options)
-    assert done.returncode == 0, (f"{' '.join(map(str, command))}: exit {done.returncode}\n"
-                                  f"--- stdout\n{done.stdout}\n--- stderr\n{done.stderr}")
-    return done
 
 
 @pytest.fixture(scope="module")
@@ -108,7 +100,7 @@ def test_the_bare_install_is_the_wheels_and_names_the_campaign_extra(bare):
     where = run([bare, "-c", "import syncfmu; print(syncfmu.__version__, syncfmu.__file__)"], cwd=bare.parent).stdout
     version, path = where.split()
     assert version == VERSION and pathlib.Path(path).is_relative_to(bare.parent.parent), path
-    done = subprocess.run([bare, "-m", "syncfmu.campaign", "--help"], capture_output=True, text=True)
+    done = run([bare, "-m", "syncfmu.campaign", "--help"], expect=None)
     assert done.returncode != 0 and 'pip install "syncfmu[campaign]"' in done.stderr, done.stderr
     extras = ["dask", "distributed", "pyarrow", "pandas", "matplotlib"]
     found = run([bare, "-c", f"import importlib.util as u; print([m for m in {extras} if u.find_spec(m)])"]).stdout

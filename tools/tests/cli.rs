@@ -110,8 +110,7 @@ fn certify_sampled_with_a_hold_order_writes_its_table_and_refuses_orders_above_t
     let dir = temp("taylor");
     let path = dir.join("default.json");
     std::fs::copy(syncfmu::models::workspace_root().join("tools/gains/default.json"), &path).unwrap();
-    let (code, err) = syncfmu(&["certify-sampled", "--hold-order", "4", path.to_str().unwrap()]);
-    assert_eq!(code, 0, "{err}");
+    run_syncfmu(0, &["certify-sampled", "--hold-order", "4", path.to_str().unwrap()]);
     let file: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     let table = &file["taylor_certificates"][0];
     assert_eq!(table["hold_order"], 4);
@@ -120,8 +119,7 @@ fn certify_sampled_with_a_hold_order_writes_its_table_and_refuses_orders_above_t
     assert!(file["sampled_certificate"]["levels"].is_array());
     let most = fmu_controller::jet::MAX_ORDER.to_string();
     let above = (fmu_controller::jet::MAX_ORDER + 1).to_string();
-    let (code, err) = syncfmu(&["certify-sampled", "--hold-order", &above, path.to_str().unwrap()]);
-    assert_eq!(code, 1);
+    let err = run_syncfmu(1, &["certify-sampled", "--hold-order", &above, path.to_str().unwrap()]).stderr;
     assert!(
         err.contains(&format!("--hold-order = {above}: the controller gives derivatives up to order {most}")),
         "{err}"
