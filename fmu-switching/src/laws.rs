@@ -45,15 +45,16 @@ pub fn steps(t: f64, initial: f64, steps: &[(f64, f64)]) -> f64 {
     steps.iter().rev().find(|(time, _)| reached(t, *time)).map_or(initial, |&(_, level)| level)
 }
 
-/// bias + amplitude sin(omega t), omega in rad/s.
+/// bias + amplitude sin(omega t), omega in rad/s. sin from the libm crate, not the platform's C library:
+/// the same bits on linux64 and win64 (Cargo.toml, docs/windows.md).
 pub fn sine(t: f64, omega: f64, amplitude: f64, bias: f64) -> f64 {
-    bias + amplitude * (omega * t).sin()
+    bias + amplitude * libm::sin(omega * t)
 }
 
 /// bias + amplitude sin(phase(t)), the frequency rising linearly from f0 to f1 (Hz) over `duration`,
 /// then staying at f1: phase = 2 pi (f0 t + (f1 - f0) t^2 / (2 duration)) up to `duration`.
 pub fn chirp(t: f64, f0: f64, f1: f64, duration: f64, amplitude: f64, bias: f64) -> f64 {
-    bias + amplitude * (2.0 * std::f64::consts::PI * chirp_cycles(t, f0, f1, duration)).sin()
+    bias + amplitude * libm::sin(2.0 * std::f64::consts::PI * chirp_cycles(t, f0, f1, duration))
 }
 
 /// The chirp's phase in cycles: the integral of its instantaneous frequency.
