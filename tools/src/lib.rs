@@ -7,5 +7,6 @@ pub mod cosim;
 pub mod design;
 pub mod models;
 pub mod package;
+pub mod platform;
 pub mod report;
 pub mod ssp;

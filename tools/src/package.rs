@@ -1,57 +1,10 @@
 //! `syncfmu package`: build each model's binary in release mode and zip it into an .fmu.
 
 use crate::models::{workspace_root, Description, Fmu, Packaging};
+use crate::platform::Platform;
 use anyhow::{bail, Context, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-
-/// The FMI platform folder and shared-library suffix of the machine we build on.
-fn platform() -> Result<(&'static str, &'static str)> {
-    match (std::env::consts::OS, std::env::consts::ARCH) {
-        ("linux", "x86_64") => Ok(("linux64", "so")),
-        ("windows", "x86_64") => Ok(("win64", "dll")),
-        ("macos", "x86_64") => Ok(("darwin64", "dylib")),
-        (os, arch) => bail!("no FMI 2.0 platform folder for {os}/{arch}"),
-    }
-}
-
-/// linux64 binaries link against glibc 2.17, the manylinux2014 baseline, so they load on older hosts than
-/// the build machine (docs/ssp.md, "glibc 2.17"): cargo-zigbuild with zig as the linker, both installed
-/// into .venv by tools/scripts/setup.sh. Without them the build links against this machine's glibc.
-const LINUX_GLIBC_TARGET: &str = "x86_64-unknown-linux-gnu.2.17";
-
-/// `cargo rustc`, through cargo-zigbuild for linux64 when it and zig are there.
-fn cargo_rustc() -> Command {
-    let venv_bin = workspace_root().join(".venv/bin");
-    // cargo-zigbuild finds zig on PATH or as `python3 -m ziglang`: the .venv's python has it.
-    let path = std::env::join_paths(
-        std::iter::once(venv_bin.clone()).chain(std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default())),
-    )
-    .unwrap_or_default();
-    let runs = |program: &Path, args: &[&str]| {
-        Command::new(program).args(args).env("PATH", &path).output().is_ok_and(|o| o.status.success())
-    };
-    let zigbuild = venv_bin.join("cargo-zigbuild");
-    let zigbuild = if zigbuild.exists() { zigbuild } else { PathBuf::from("cargo-zigbuild") };
-    let zig_there =
-        runs(Path::new("zig"), &["version"]) || runs(&venv_bin.join("python3"), &["-m", "ziglang", "version"]);
-    if platform().is_ok_and(|(p, _)| p == "linux64") && zig_there && runs(&zigbuild, &["--version"]) {
-        let mut command = Command::new(zigbuild);
-        command.env("PATH", &path).args(["rustc", "--target", LINUX_GLIBC_TARGET]);
-        return command;
-    }
-    static WARNED: std::sync::Once = std::sync::Once::new();
-    WARNED.call_once(|| {
-        eprintln!(
-            "warning: cargo-zigbuild or zig not found (tools/scripts/setup.sh installs both into .venv): \
-             the binaries link against this machine's glibc and need at least its version"
-        )
-    });
-    let mut command = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
-    command.arg("rustc");
-    command
-}
 
 /// Code generation options for the model crate of a packaged binary (the crate where the runtime's
 /// generic FMI functions and the model's equations are compiled together). LLVM's SLP vectorizer packs
@@ -61,21 +14,23 @@ fn cargo_rustc() -> Command {
 /// reordered or fused, which the benchmark checks bit for bit.
 const MODEL_CODEGEN: &[&str] = &["-C", "llvm-args=-vectorize-slp=false"];
 
-/// Builds the model's cdylib with its FMI exports and returns the library's path.
-fn build_binary(fmu: &Fmu, packaging: &Packaging) -> Result<PathBuf> {
-    let output = cargo_rustc()
+/// Builds the model's cdylib with its FMI exports for the platform and returns the library's path.
+fn build_binary(fmu: &Fmu, packaging: &Packaging, platform: Platform) -> Result<PathBuf> {
+    let output = platform
+        .cargo_rustc()
         .current_dir(workspace_root())
         .env("SYNCFMU_GAINS", &packaging.gains_path)
         .args(["--release", "--lib", "--crate-type", "cdylib", "--features", "fmi-export"])
         .args(["-p", fmu.package, "--message-format", "json-render-diagnostics", "--"])
         .args(MODEL_CODEGEN)
+        .args(platform.codegen())
         .stderr(std::process::Stdio::inherit())
         .output()
         .with_context(|| format!("running cargo to build {}", fmu.package))?;
     if !output.status.success() {
-        bail!("building {} failed (cargo's messages are above)", fmu.package);
+        bail!("building {} for {} failed (cargo's messages are above)", fmu.package, platform.folder());
     }
-    let (_, suffix) = platform()?;
+    let suffix = platform.suffix();
     let lib_name = fmu.package.replace('-', "_");
     for message in cargo_metadata::Message::parse_stream(output.stdout.as_slice()) {
         let message = message.with_context(|| format!("reading cargo's messages for {}", fmu.package))?;
@@ -144,29 +99,42 @@ impl Locked {
 
 /// Two packagers of one workspace at once (`reproduce` beside `package`, or two test processes) build the
 /// same model into the same file of target/ with their own gains: each holds this lock from its build until
-/// it has read the binary, or one would zip (or fail to load) the binary the other just linked.
+/// it has read every platform's binary, or one would zip (or fail to load) a binary the other just linked.
 fn lock_target_dir() -> Result<Locked> {
     let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| workspace_root().join("target"), PathBuf::from);
     std::fs::create_dir_all(&target).with_context(|| format!("creating {}", target.display()))?;
     Locked::open(&target.join("syncfmu-package.lock"))
 }
 
-/// Writes `<out>/<identifier>.fmu` and returns its path.
+/// Writes `<out>/<identifier>.fmu` with a binary for every platform this machine can build for
+/// ([`crate::platform::installed`]) and returns its path.
 pub fn package(fmu: &Fmu, packaging: &Packaging, out: &Path) -> Result<PathBuf> {
+    static DEFAULT: std::sync::OnceLock<Vec<Platform>> = std::sync::OnceLock::new();
+    package_for(fmu, packaging, out, DEFAULT.get_or_init(crate::platform::installed))
+}
+
+/// Writes `<out>/<identifier>.fmu` with a binary for each of `platforms` and returns its path. The
+/// description comes from the linux64 binary, loaded here (built even when linux64 is not shipped): every
+/// platform's binary is compiled from the same source and gain, so it carries the same description and GUID
+/// (tests/test_windows.py asks the win64 one under Wine).
+pub fn package_for(fmu: &Fmu, packaging: &Packaging, out: &Path, platforms: &[Platform]) -> Result<PathBuf> {
+    crate::platform::checked(platforms)?;
     let lock = lock_target_dir()?;
-    let library = build_binary(fmu, packaging)?;
-    let mut description = describe_binary(&library)?;
-    let binary = std::fs::read(&library).with_context(|| format!("reading {}", library.display()))?;
-    drop(lock);
+    let host = build_binary(fmu, packaging, Platform::Linux64)?;
+    let mut description = describe_binary(&host)?;
     description.extra = (fmu.extra_files)(packaging)?;
-    let (platform, suffix) = platform()?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let path = out.join(format!("{}.fmu", fmu.identifier));
-    let mut entries: Vec<(String, Vec<u8>)> = vec![
-        ("modelDescription.xml".into(), description.model_description.into_bytes()),
-        (format!("binaries/{platform}/{}.{suffix}", fmu.identifier), binary),
-        ("documentation/index.html".into(), description.documentation.into_bytes()),
-    ];
+    let mut entries: Vec<(String, Vec<u8>)> =
+        vec![("modelDescription.xml".into(), description.model_description.into_bytes())];
+    for &platform in platforms {
+        let library =
+            if platform == Platform::Linux64 { host.clone() } else { build_binary(fmu, packaging, platform)? };
+        let binary = std::fs::read(&library).with_context(|| format!("reading {}", library.display()))?;
+        entries.push((format!("binaries/{}/{}.{}", platform.folder(), fmu.identifier, platform.suffix()), binary));
+    }
+    entries.push(("documentation/index.html".into(), description.documentation.into_bytes()));
+    drop(lock);
     entries.extend(description.extra);
     let file = std::fs::File::create(&path).with_context(|| format!("creating {}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);

@@ -4,6 +4,7 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use std::path::PathBuf;
 use syncfmu::models;
+use syncfmu::platform::Platform;
 
 #[derive(Args)]
 pub struct PackageArgs {
@@ -13,6 +14,10 @@ pub struct PackageArgs {
     /// The gain file the controller is packaged with (the start values of k1..k3).
     #[arg(long)]
     gains: Option<PathBuf>,
+    /// The platforms to build binaries for, e.g. `linux64,win64` (default: every one whose toolchain
+    /// is installed; each one that is not is named on stderr with what it lacks).
+    #[arg(long, value_name = "LIST")]
+    platforms: Option<String>,
 }
 
 #[derive(Args)]
@@ -30,8 +35,12 @@ pub fn package(args: PackageArgs) -> Result<()> {
         Some(path) => models::Packaging::with_gains(&path)?,
         None => models::Packaging::default_gains()?,
     };
+    let platforms = args.platforms.map(|list| Platform::parse_list(&list)).transpose().context("--platforms")?;
     for fmu in models::ALL {
-        let path = syncfmu::package::package(fmu, &packaging, &args.out)?;
+        let path = match &platforms {
+            Some(platforms) => syncfmu::package::package_for(fmu, &packaging, &args.out, platforms)?,
+            None => syncfmu::package::package(fmu, &packaging, &args.out)?,
+        };
         println!("wrote {}", path.display());
     }
     Ok(())
