@@ -24,6 +24,19 @@ python=${PYTHON:-python3}
 if ! "$python" -c 'import ensurepip, venv' >/dev/null 2>&1; then
     apt_packages+=("python3-venv")
 fi
+# --- win64 (docs/windows.md): the FMUs' Windows DLLs are built here and tested under Wine. Debian's
+# rustc-web and cargo-web build Rust's standard library for x86_64-pc-windows-gnu from rust-web-src,
+# MinGW-w64 links, wine64 runs the tests. rustc-web conflicts with Debian's own rustc package (not with
+# rustup's toolchain): where that is installed, or with SYNCFMU_NO_WIN64=1, the FMUs carry linux64 only.
+if [ -n "${SYNCFMU_NO_WIN64:-}" ]; then
+    say "SYNCFMU_NO_WIN64 is set: no win64 toolchain (the FMUs get linux64 binaries only)"
+elif dpkg-query -W -f='${Status}' rustc 2>/dev/null | grep -q "install ok installed"; then
+    say "Debian's rustc package is installed and conflicts with rustc-web: no win64 toolchain"
+else
+    apt_packages+=(rustc-web cargo-web rust-web-src gcc-mingw-w64-x86-64-win32 wine64)
+fi
+# --- end of win64
+
 missing=()
 for p in "${apt_packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
