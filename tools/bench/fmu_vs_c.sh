@@ -21,14 +21,14 @@ headers=$(find "${CARGO_HOME:-$HOME/.cargo}/registry/src" -type d -path '*/fmi-s
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-cflags=(-O3 -std=c99 -Wall -Wextra -Werror -I "$headers")
+cflags=(-O3 -std=c99 -Wall -Wextra -Werror -I "$headers" -I tools/c-master)
 for model in UnifiedChaoticSystem:plant SyncController:controller; do
     name=${model%%:*} src=${model##*:}
     mkdir -p "$work/c/$name/binaries/linux64"
     cp "tools/bench/c/$src.xml" "$work/c/$name/modelDescription.xml"
     gcc "${cflags[@]}" -fPIC -shared "tools/bench/c/$src.c" -o "$work/c/$name/binaries/linux64/$name.so" -lm
 done
-gcc "${cflags[@]}" tools/bench/c/master.c -o "$work/master" -ldl -lm
+gcc "${cflags[@]}" tools/bench/c/master.c tools/c-master/fmu.c -o "$work/master" -ldl -lm
 
 builds=("C=$work/c")
 for arg in "$@"; do

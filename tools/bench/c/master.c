@@ -1,38 +1,27 @@
-/* The side-by-side benchmark master: dlopens the hand-written C FMUs (the yardstick) and one or more builds
+/* The side-by-side benchmark master: loads the hand-written C FMUs (the yardstick) and one or more builds
  * of the project's packaged FMUs (extracted), and times the same calls on each, interleaved: in every
  * repetition each build runs once, in rotating order. Prints min and median ns per call and the ratio of
  * medians to the first build (the C peer). Run: tools/bench/fmu_vs_c.sh (results: BENCHMARKS.md).
  *
- * usage: master LABEL=DIR [LABEL=DIR ...]   DIR/<model>/modelDescription.xml, binaries/linux64/<model>.so
- * environment: REPS (repetitions, default 51), ONLY=ROW (one row, 0-based: for a profiler) */
+ * usage: master LABEL=DIR [LABEL=DIR ...]   DIR/<model>/modelDescription.xml and the binary of this platform:
+ *        binaries/linux64/<model>.so, or built with MinGW binaries/win64/<model>.dll (tools/bench/wine.sh)
+ * environment: REPS (repetitions, default 51), ONLY=ROW (one row, 0-based: for a profiler), CLOCK=wall (the
+ * monotonic wall clock instead of the thread's CPU time; on Windows always: under Wine a thread's CPU time
+ * advances in steps of 10 ms and more) */
 #define _GNU_SOURCE
-#include <dlfcn.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-#include "fmi2Functions.h"
+#ifdef _WIN32
+#include <windows.h>
+#endif
+#include "fmu.h"
 
 #define MAX_BUILDS 8
-#define MAX_VARS 64
 #define MAX_REPS 101
-
-typedef struct {
-    char guid[128], resources[1024], names[MAX_VARS][32];
-    unsigned vrs[MAX_VARS];
-    int n_vars;
-    fmi2InstantiateTYPE *instantiate;
-    fmi2FreeInstanceTYPE *free_instance;
-    fmi2SetupExperimentTYPE *setup;
-    fmi2EnterInitializationModeTYPE *enter;
-    fmi2ExitInitializationModeTYPE *exit_init;
-    fmi2GetRealTYPE *get_real;
-    fmi2SetRealTYPE *set_real;
-    fmi2SetIntegerTYPE *set_integer;
-    fmi2DoStepTYPE *do_step;
-} Fmu;
 
 typedef struct {
     const char *label;
@@ -63,71 +52,34 @@ static void ok(fmi2Status s, const char *call) {
 
 /* The thread's CPU time, not the wall clock: on a shared machine a batch that other processes preempt
  * would otherwise count their time too (a 300-s run, ~10 ms a batch, is always preempted under load). */
-static double now_ns(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return ts.tv_sec * 1e9 + ts.tv_nsec;
-}
+static int wall_clock;
 
-/* The attribute `attr="..."` of the element starting at `p` (before its '>'), copied into out. */
-static int attribute(const char *p, const char *attr, char *out, size_t size) {
-    char key[64];
-    const char *end = strchr(p, '>'), *at, *close;
-    snprintf(key, sizeof key, " %s=\"", attr);
-    at = strstr(p, key);
-    if (!at || (end && at > end)) return 0;
-    at += strlen(key);
-    close = strchr(at, '"');
-    if (!close || (size_t)(close - at) >= size) return 0;
-    memcpy(out, at, close - at);
-    out[close - at] = 0;
-    return 1;
+static double now_ns(void) {
+#ifdef _WIN32
+    static LARGE_INTEGER frequency;
+    LARGE_INTEGER count;
+    if (!frequency.QuadPart) QueryPerformanceFrequency(&frequency);
+    QueryPerformanceCounter(&count);
+    return (double)count.QuadPart * (1e9 / (double)frequency.QuadPart);
+#else
+    struct timespec ts;
+    clock_gettime(wall_clock ? CLOCK_MONOTONIC : CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec * 1e9 + ts.tv_nsec;
+#endif
 }
 
 static void load(Fmu *f, const char *dir, const char *model) {
-    char path[1024], number[32];
-    const char *p;
-    void *so;
-    long size;
-    char *xml;
-    FILE *file;
-    snprintf(path, sizeof path, "%s/%s/modelDescription.xml", dir, model);
-    if (!(file = fopen(path, "rb"))) die("cannot open", path);
-    fseek(file, 0, SEEK_END);
-    size = ftell(file);
-    rewind(file);
-    xml = calloc(size + 1, 1);
-    if (fread(xml, 1, size, file) != (size_t)size) die("cannot read", path);
-    fclose(file);
-    if (!attribute(strstr(xml, "<fmiModelDescription"), "guid", f->guid, sizeof f->guid)) die("no guid in", path);
-    for (p = strstr(xml, "<ScalarVariable"); p && f->n_vars < MAX_VARS; p = strstr(p + 1, "<ScalarVariable")) {
-        if (!attribute(p, "name", f->names[f->n_vars], 32) || !attribute(p, "valueReference", number, sizeof number))
-            die("a ScalarVariable without name or valueReference in", path);
-        f->vrs[f->n_vars++] = (unsigned)strtoul(number, NULL, 10);
-    }
-    free(xml);
-    snprintf(f->resources, sizeof f->resources, "file://%s/%s/resources", dir, model);
-    snprintf(path, sizeof path, "%s/%s/binaries/linux64/%s.so", dir, model, model);
-    if (!(so = dlopen(path, RTLD_NOW | RTLD_LOCAL))) die("dlopen", dlerror());
-#define SYMBOL(field, name)                                        \
-    if (!(*(void **)&f->field = dlsym(so, name))) die(path, name);
-    SYMBOL(instantiate, "fmi2Instantiate")
-    SYMBOL(free_instance, "fmi2FreeInstance")
-    SYMBOL(setup, "fmi2SetupExperiment")
-    SYMBOL(enter, "fmi2EnterInitializationMode")
-    SYMBOL(exit_init, "fmi2ExitInitializationMode")
-    SYMBOL(get_real, "fmi2GetReal")
-    SYMBOL(set_real, "fmi2SetReal")
-    SYMBOL(do_step, "fmi2DoStep")
-    *(void **)&f->set_integer = dlsym(so, "fmi2SetInteger");
+    char error[1400];
+    if (fmu_load(f, dir, model, error, sizeof error)) die("load", error);
+    if (!f->Instantiate || !f->FreeInstance || !f->SetupExperiment || !f->EnterInitializationMode
+        || !f->ExitInitializationMode || !f->GetReal || !f->SetReal || !f->DoStep)
+        die(f->library, "lacks a function this master calls");
 }
 
 /* The value reference of a variable, -1 if the FMU has none of that name. */
 static long vr_of(const Fmu *f, const char *name) {
-    int i;
-    for (i = 0; i < f->n_vars; i++)
-        if (strcmp(f->names[i], name) == 0) return f->vrs[i];
-    return -1;
+    const FmuVariable *v = fmu_variable(f, name);
+    return v ? (long)v->vr : -1;
 }
 
 static unsigned need(const Fmu *f, const char *name) {
@@ -137,7 +89,7 @@ static unsigned need(const Fmu *f, const char *name) {
 }
 
 static fmi2Component instantiate(const Fmu *f, const char *name) {
-    fmi2Component c = f->instantiate(name, fmi2CoSimulation, f->guid, f->resources, &CALLBACKS, fmi2False, fmi2False);
+    fmi2Component c = f->Instantiate(name, fmi2CoSimulation, f->guid, f->resources, &CALLBACKS, fmi2False, fmi2False);
     if (!c) die("fmi2Instantiate", name);
     return c;
 }
@@ -152,15 +104,15 @@ static fmi2Component plant(const Fmu *f, int solver) {
     fmi2Integer s = solver;
     if (solver_vr < 0 && solver != 1) return NULL;
     c = instantiate(f, "plant");
-    ok(f->setup(c, fmi2False, 0.0, 0.0, fmi2False, 0.0), "fmi2SetupExperiment");
-    ok(f->enter(c), "fmi2EnterInitializationMode");
+    ok(f->SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0), "fmi2SetupExperiment");
+    ok(f->EnterInitializationMode(c), "fmi2EnterInitializationMode");
     if (solver_vr >= 0) {
         vr = (fmi2ValueReference)solver_vr;
-        ok(f->set_integer(c, &vr, 1, &s), "fmi2SetInteger(solver)");
+        ok(f->SetInteger(c, &vr, 1, &s), "fmi2SetInteger(solver)");
     }
     vr = need(f, "alpha");
-    ok(f->set_real(c, &vr, 1, &alpha), "fmi2SetReal(alpha)");
-    ok(f->exit_init(c), "fmi2ExitInitializationMode");
+    ok(f->SetReal(c, &vr, 1, &alpha), "fmi2SetReal(alpha)");
+    ok(f->ExitInitializationMode(c), "fmi2ExitInitializationMode");
     return c;
 }
 
@@ -176,11 +128,11 @@ static double plant_steps(const Fmu *f, int solver, long steps, double *state) {
     if (!c) return NAN;
     t0 = now_ns();
     for (i = 0; i < steps; i++) {
-        if (f->do_step(c, i * h, h, fmi2True) != fmi2OK) die("fmi2DoStep", "failed");
-        if (f->get_real(c, xyz, 3, state) != fmi2OK) die("fmi2GetReal", "failed");
+        if (f->DoStep(c, i * h, h, fmi2True) != fmi2OK) die("fmi2DoStep", "failed");
+        if (f->GetReal(c, xyz, 3, state) != fmi2OK) die("fmi2GetReal", "failed");
     }
     t1 = now_ns();
-    f->free_instance(c);
+    f->FreeInstance(c);
     return (t1 - t0) / steps;
 }
 
@@ -195,18 +147,18 @@ static double controller_calls(const Fmu *f, long calls) {
     int j;
     for (j = 0; j < 6; j++) vin[j] = need(f, in[j]);
     for (j = 0; j < 7; j++) vout[j] = need(f, out[j]);
-    ok(f->setup(c, fmi2False, 0.0, 0.0, fmi2False, 0.0), "fmi2SetupExperiment");
-    ok(f->enter(c), "fmi2EnterInitializationMode");
-    ok(f->exit_init(c), "fmi2ExitInitializationMode");
+    ok(f->SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0), "fmi2SetupExperiment");
+    ok(f->EnterInitializationMode(c), "fmi2EnterInitializationMode");
+    ok(f->ExitInitializationMode(c), "fmi2ExitInitializationMode");
     t0 = now_ns();
     for (i = 0; i < calls; i++) {
         x[i % 6] += 1e-6;
-        if (f->set_real(c, vin, 6, x) != fmi2OK) die("fmi2SetReal", "failed");
-        if (f->get_real(c, vout, 7, y) != fmi2OK) die("fmi2GetReal", "failed");
+        if (f->SetReal(c, vin, 6, x) != fmi2OK) die("fmi2SetReal", "failed");
+        if (f->GetReal(c, vout, 7, y) != fmi2OK) die("fmi2GetReal", "failed");
         sink += y[6];
     }
     t1 = now_ns();
-    f->free_instance(c);
+    f->FreeInstance(c);
     if (!(sink > 0.0)) die("controller", "e_norm not positive");
     return (t1 - t0) / calls;
 }
@@ -220,7 +172,7 @@ static double instantiations(const Fmu *f, long n) {
     t0 = now_ns();
     for (i = 0; i < n; i++) c[i] = instantiate(f, "plant");
     t1 = now_ns();
-    for (i = 0; i < n; i++) f->free_instance(c[i]);
+    for (i = 0; i < n; i++) f->FreeInstance(c[i]);
     return (t1 - t0) / n;
 }
 
@@ -252,7 +204,8 @@ int main(int argc, char **argv) {
     static Build builds[MAX_BUILDS];
     static double samples[MAX_BUILDS][MAX_REPS];
     int n = 0, row, rep, k, reps_short = 51, reps_long = 11;
-    const char *env = getenv("REPS"), *only = getenv("ONLY");
+    const char *env = getenv("REPS"), *only = getenv("ONLY"), *clock_kind = getenv("CLOCK");
+    wall_clock = clock_kind && strcmp(clock_kind, "wall") == 0;
     if (env) reps_short = atoi(env), reps_long = reps_short < 11 ? reps_short : 11;
     if (reps_short < 1 || reps_short > MAX_REPS) die("REPS", "must be 1 to 101");
     for (k = 1; k < argc && n < MAX_BUILDS; k++, n++) {
@@ -306,6 +259,13 @@ int main(int argc, char **argv) {
                builds[1].label, same ? "bit for bit the same" : "DIFFERENT", final_state_dp[k][0],
                final_state_dp[1][0]);
     }
-    printf("\nmedians of %d repetitions (%d for the 300-s run), builds interleaved\n", reps_short, reps_long);
+    printf("\nmedians of %d repetitions (%d for the 300-s run), builds interleaved; %s binaries, clock: %s\n",
+           reps_short, reps_long, FMU_PLATFORM,
+#ifdef _WIN32
+           "QueryPerformanceCounter (wall)"
+#else
+           wall_clock ? "CLOCK_MONOTONIC (wall)" : "the thread's CPU time"
+#endif
+    );
     return 0;
 }
