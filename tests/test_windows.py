@@ -154,10 +154,11 @@ def trajectory(out, name, gains):
 
 @pytest.mark.parametrize("name,gains", COSIM)
 def test_win64_under_wine_runs_the_loop_as_linux64_bit_for_bit(runs, name, gains):
-    # Bit for bit although libm is on the path: the plant's default Dormand-Prince solver sizes its steps
-    # with pow, the sine and chirp laws call sin. The FMUs take those from the pure-Rust libm crate (a port of
-    # musl's), compiled into each binary, so no platform's C library is asked (docs/windows.md, "Same
-    # numbers"); the arithmetic itself is IEEE 754 double on both.
+    # Bit for bit although libm functions are on the path: the plant's default Dormand-Prince solver sizes its
+    # steps with pow, the sine and chirp laws call sin. The FMUs take both from the libm crate, compiled into
+    # each binary, so no platform's C library is asked; with glibc's and msvcrt's, S2 and S3 differed here
+    # (docs/windows.md §3). What the DLLs import of msvcrt is floor, exact everywhere, and the arithmetic
+    # is IEEE 754 double on both.
     linux = trajectory(runs["linux64"][1], name, gains)
     windows = trajectory(runs["win64"][1], name, gains)
     scenario = load_scenario(name)
