@@ -52,6 +52,7 @@ def test_the_shipped_fmus_carry_their_binarys_description(fmus):
             assert z.read("modelDescription.xml").decode() == golden, identifier
 
 
+@pytest.mark.skipif(bool(os.environ.get("SYNCFMU_NO_WIN64")), reason="SYNCFMU_NO_WIN64 is set: no win64 binaries")
 def test_the_shipped_fmus_carry_linux64_and_win64(fmus):
     for identifier in fmus:
         names = zipfile.ZipFile(DIST / f"{identifier}.fmu").namelist()
@@ -72,7 +73,7 @@ def test_an_unknown_platform_is_named(tmp_path):
 def test_a_missing_toolchain_is_named(tmp_path):
     # The win64 linker replaced by one that does not exist: asked for win64, the packager refuses and names
     # the Debian package; by default it packages linux64 and says what win64 lacks.
-    env = dict(os.environ, SYNCFMU_WIN64_LINKER="no-such-mingw-gcc")
+    env = {k: v for k, v in os.environ.items() if k != "SYNCFMU_NO_WIN64"} | {"SYNCFMU_WIN64_LINKER": "no-such-mingw-gcc"}
     done = package("--platforms", "win64", "--out", str(tmp_path / "asked"), env=env)
     assert done.returncode != 0, done.stderr
     assert "cannot build win64 binaries: missing the Debian packages gcc-mingw-w64-x86-64-win32" in done.stderr

@@ -1,6 +1,7 @@
 """The main job: `syncfmu reproduce` writes one self-contained report with every scenario and both gains."""
 
 import io
+import os
 import re
 import zipfile
 
@@ -34,12 +35,14 @@ def test_reproduce_writes_a_complete_self_contained_report(reproduced):
         assert (tmp_path / "gains" / f"{name}.json").exists()
     for fmu in ["UnifiedChaoticSystem", "SyncController", "SwitchingLaw"]:
         assert (tmp_path / "fmus" / f"{fmu}.fmu").exists()
-        # Both platforms (the suite's machine has the win64 toolchain: tools/scripts/setup.sh), in the FMU
-        # and in the FMU an SSP archive carries.
+        # Both platforms (tools/scripts/setup.sh installs the win64 toolchain unless SYNCFMU_NO_WIN64 is set),
+        # in the FMU and in the FMU an SSP archive carries.
         inner = zipfile.ZipFile(tmp_path / "ssp" / "s1.ssp").read(f"resources/{fmu}.fmu")
+        platforms = ["linux64"] + ([] if os.environ.get("SYNCFMU_NO_WIN64") else ["win64"])
         for names in (zipfile.ZipFile(tmp_path / "fmus" / f"{fmu}.fmu").namelist(),
                       zipfile.ZipFile(io.BytesIO(inner)).namelist()):
-            assert {f"binaries/linux64/{fmu}.so", f"binaries/win64/{fmu}.dll"} <= set(names), names
+            binaries = {n.split("/")[1] for n in names if n.startswith("binaries/")}
+            assert binaries == set(platforms), names
     # One SSP archive per scenario, valid SSP 1.0 (test_ssp.py checks the archives in depth).
     from test_ssp import schema_errors, ssd_root
     for name in all_scenarios():

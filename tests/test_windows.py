@@ -23,6 +23,8 @@ import wine
 from conftest import DIST, REPO
 from cosim import FIELDS, load_gains, load_scenario
 
+# Skipped only when asked for (SYNCFMU_NO_WIN64=1); a machine that merely lacks Wine or the DLLs fails.
+pytestmark = pytest.mark.skipif(wine.opted_out(), reason="SYNCFMU_NO_WIN64 is set: no win64 binaries")
 MODELS = ("UnifiedChaoticSystem", "SyncController", "SwitchingLaw")
 PLATFORMS = ("linux64", "win64")
 # S1 under both gains, and one scenario of each law kind: steps (S1), sine (S2), chirp (S3), seeded random

@@ -24,6 +24,11 @@ CFLAGS = ["-O2", "-std=c99", "-Wall", "-Wextra", "-Werror", "-I", str(pathlib.Pa
 SOURCES = [C_MASTER / f for f in ("master.c", "fmu.c", "probe.c", "me.c")]
 
 
+def opted_out() -> bool:
+    """SYNCFMU_NO_WIN64=1: no win64 toolchain, no win64 binaries (tools/scripts/setup.sh), no Windows tests."""
+    return bool(os.environ.get("SYNCFMU_NO_WIN64"))
+
+
 def wine() -> str | None:
     for candidate in WINE_CANDIDATES:
         found = shutil.which(candidate)

@@ -134,6 +134,9 @@ pub fn checked(platforms: &[Platform]) -> Result<()> {
 }
 
 fn win64_missing() -> Option<String> {
+    if std::env::var_os("SYNCFMU_NO_WIN64").is_some_and(|v| !v.is_empty()) {
+        return Some("SYNCFMU_NO_WIN64 is set (tools/scripts/setup.sh then installs no win64 toolchain)".into());
+    }
     let script = win64_cargo();
     match Command::new(&script).arg("--missing").output() {
         Ok(out) if out.status.success() => None,
