@@ -28,9 +28,12 @@ pytestmark = pytest.mark.skipif(wine.opted_out(), reason="SYNCFMU_NO_WIN64 is se
 MODELS = ("UnifiedChaoticSystem", "SyncController", "SwitchingLaw")
 PLATFORMS = ("linux64", "win64")
 # S1 under both gains, and one scenario of each law kind: steps (S1), sine (S2), chirp (S3), seeded random
-# (S4), on-off (S6, with the alpha square wave).
-COSIM = [("s1", "default"), ("s1", "paper"), ("s2", "default"), ("s3", "default"), ("s4_ts01", "default"),
-         ("s6", "default")]
+# (S4), on-off (S6, with the alpha square wave); each with the plant's default solver, Dormand-Prince, and
+# with RK4 (solver = 1).
+SCENARIOS = [("s1", "default"), ("s1", "paper"), ("s2", "default"), ("s3", "default"), ("s4_ts01", "default"),
+             ("s6", "default")]
+SOLVERS = {"dopri5": 0, "rk4": 1}
+COSIM = [(name, gains, solver) for name, gains in SCENARIOS for solver in SOLVERS]
 # The laws whose time events are compared (model exchange): every kind.
 EVENTS = ["s1", "s2", "s3", "s4_ts01", "s6"]
 CYCLES = 10_000
@@ -60,10 +63,11 @@ def unpacked(tmp_path_factory):
 def script(fmus: str, out: str, sep: str) -> str:
     lines = [f"load {fmus}", "exports"]
     lines += [f"describe {m} {out}{sep}{m}.xml" for m in MODELS]
-    for name, gains in COSIM:
+    for name, gains, solver in COSIM:
         scenario = load_scenario(name)
         n = int(round(scenario["duration"] / scenario["comm_step"]))
-        lines.append(f"cosim {out}{sep}{name}-{gains}.bin {wine.real(scenario['comm_step'])} {n}")
+        lines.append(f"cosim {out}{sep}{name}-{gains}-{solver}.bin {wine.real(scenario['comm_step'])} {n}")
+        lines += [f"set {plant} int solver {SOLVERS[solver]}" for plant in ("master", "slave")]
         lines += wine.settings(scenario, load_gains(gains)["k"])
     lines += ["probe", "me"]
     for name in EVENTS:
@@ -149,31 +153,39 @@ def test_the_dll_describes_itself_as_the_archive_does(runs):
             assert (out / f"{m}.xml").read_bytes() == archived, (platform, m)
 
 
-def trajectory(out, name, gains):
-    rows = np.fromfile(out / f"{name}-{gains}.bin", dtype=np.float64)
+def trajectory(out, name, gains, solver="dopri5"):
+    rows = np.fromfile(out / f"{name}-{gains}-{solver}.bin", dtype=np.float64)
     return rows.reshape(-1, len(FIELDS))
 
 
-@pytest.mark.parametrize("name,gains", COSIM)
-def test_win64_under_wine_runs_the_loop_as_linux64_bit_for_bit(runs, name, gains):
-    # Bit for bit although libm functions are on the path: the plant's default Dormand-Prince solver sizes its
-    # steps with pow, the sine and chirp laws call sin. The FMUs take both from the libm crate, compiled into
-    # each binary, so no platform's C library is asked; with glibc's and msvcrt's, S2 and S3 differed here
-    # (docs/windows.md §3). What the DLLs import of msvcrt is floor, exact everywhere, and the arithmetic
-    # is IEEE 754 double on both.
-    linux = trajectory(runs["linux64"][1], name, gains)
-    windows = trajectory(runs["win64"][1], name, gains)
+@pytest.mark.parametrize("name,gains,solver", COSIM)
+def test_win64_under_wine_runs_the_loop_as_linux64(runs, name, gains, solver):
+    # RK4 calls no function of the C library (sin comes from the libm crate, compiled into the binaries, the
+    # arithmetic is IEEE 754 double on both): its runs agree bit for bit. Dormand-Prince sizes its steps with
+    # the platform's pow, glibc's on linux64 and msvcrt's on win64 (Wine's own under Wine), which round
+    # differently now and then (docs/windows.md §3): its runs agree bit for bit up to the first communication
+    # point where the two pows differed, there within 1e-12 of the states' magnitude (a step size moved by an
+    # ulp), and later rows are that difference carried along by a chaotic system.
+    linux = trajectory(runs["linux64"][1], name, gains, solver)
+    windows = trajectory(runs["win64"][1], name, gains, solver)
     scenario = load_scenario(name)
     assert len(linux) == int(round(scenario["duration"] / scenario["comm_step"])) + 1
     assert linux.shape == windows.shape
     differ = np.flatnonzero((linux.view(np.uint64) != windows.view(np.uint64)).any(axis=1))
-    assert differ.size == 0, (f"{differ.size} rows differ, the first at t = {linux[differ[0], 0]}:\n"
-                              f"linux64 {linux[differ[0]].tolist()}\nwin64   {windows[differ[0]].tolist()}")
+    if solver == "rk4" or differ.size == 0:
+        assert differ.size == 0, (f"{differ.size} rows differ, the first at t = {linux[differ[0], 0]}:\n"
+                                  f"linux64 {linux[differ[0]].tolist()}\nwin64   {windows[differ[0]].tolist()}")
+        return
+    first = differ[0]
+    states = slice(FIELDS.index("xm"), FIELDS.index("zs") + 1)
+    scale = max(np.abs(linux[first, states]).max(), 1.0)
+    assert np.abs(linux[first] - windows[first]).max() <= 1e-12 * scale, (
+        f"t = {linux[first, 0]}:\nlinux64 {linux[first].tolist()}\nwin64   {windows[first].tolist()}")
 
 
 def test_the_c_master_runs_the_loop_as_fmpy_does(runs, simulate):
     # The C master is the loop of tests/cosim.py: on linux64 its S1 equals fmpy's bit for bit.
-    ours = trajectory(runs["linux64"][1], "s1", "default")
+    ours = trajectory(runs["linux64"][1], "s1", "default", "dopri5")
     fmpy_run = simulate("s1", "default", 0.001)
     theirs = fmpy_run.view(np.float64).reshape(len(fmpy_run), len(FIELDS))
     assert ours.shape == theirs.shape
@@ -184,12 +196,21 @@ def probe_transcript(stdout: str) -> str:
     return sections(stdout, "== instantiation", "point 0")
 
 
+# The one number of the matrix that depends on pow: where a Dormand-Prince step of 10^6 s reaches its
+# substep limit (docs/windows.md §3). Both platforms must reach it, somewhere.
+LIMIT_REACHED = re.compile(r"(substeps per communication step was reached at t = )([0-9.e+-]+)")
+
+
 def test_bad_input_gets_the_same_statuses_and_log_lines_on_both_platforms(runs):
     linux, windows = (probe_transcript(runs[p][0]) for p in PLATFORMS)
     assert linux.count("\n") > 150, linux
+    assert len(linux.splitlines()) == len(windows.splitlines())
     for a, b in zip(linux.splitlines(), windows.splitlines()):
+        reached = [LIMIT_REACHED.search(line) for line in (a, b)]
+        if all(reached):
+            assert all(0 < float(m.group(2)) < 1e6 for m in reached), (a, b)
+            a, b = (LIMIT_REACHED.sub(r"\1T", line) for line in (a, b))
         assert a == b, f"linux64: {a}\nwin64:   {b}"
-    assert linux == windows
 
 
 def test_the_matrix_sees_every_kind_of_refusal_and_each_is_logged(runs):

@@ -119,9 +119,10 @@ pub fn integrate<const N: usize>(
         } else {
             stats.rejected += 1;
         }
-        // Step-size factor: safety 0.9, bounded to [0.2, 5], no growth right after a rejection. pow from the
-        // libm crate: the same bits on every platform (Cargo.toml, docs/windows.md).
-        let factor = (0.9 * libm::pow(err, -0.2)).clamp(0.2, if rejected_last { 1.0 } else { 5.0 });
+        // Step-size factor: safety 0.9, bounded to [0.2, 5], no growth right after a rejection. powf is the
+        // platform's pow (glibc's, msvcrt's), which rounds differently now and then: the step sequence, and
+        // so a chaotic trajectory, then differs between platforms (docs/windows.md §3).
+        let factor = (0.9 * err.powf(-0.2)).clamp(0.2, if rejected_last { 1.0 } else { 5.0 });
         rejected_last = err > 1.0;
         h *= factor;
     }
