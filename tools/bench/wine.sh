@@ -3,7 +3,8 @@
 # built for each platform, in one run: the packaged FMUs and the hand-written C peer (tools/bench/c/, built
 # for each platform too: it shows what the platform itself costs a C FMU), three rounds in alternating
 # order. Both masters time with the wall clock (under Wine a thread's CPU time advances in steps of 10 ms and
-# more); the minimum and median over repetitions are taken in each round. Results: BENCHMARKS.md.
+# more); the minimum and median over repetitions are taken in each round, and the lowest minimum and the
+# median of the medians over the rounds. Results: BENCHMARKS.md.
 #
 #   tools/bench/wine.sh            REPS=21 tools/bench/wine.sh (fewer repetitions; default 51)
 source "$(dirname "${BASH_SOURCE[0]}")/prepare.sh"
@@ -41,7 +42,8 @@ for round in 1 2 3; do
     if [ $((round % 2)) = 1 ]; then linux "$round"; win "$round"; else win "$round"; linux "$round"; fi
 done
 .venv/bin/python - "$work" <<'EOF'
-"""One table: each call's median (ns) by round on both platforms, and win64 / linux64 of the rounds' medians."""
+"""One table: each call's minimum (the lowest of the rounds) and median (the median of the rounds' medians), ns,
+on both platforms, and win64 / linux64 of each."""
 import re, statistics, sys, pathlib
 work = pathlib.Path(sys.argv[1])
 rows = {}
@@ -50,15 +52,17 @@ for path in sorted(work.glob("*-*.md")):
     for line in path.read_text().splitlines():
         m = re.match(r"\| (.+?) \| (\w+) \| ([\d.]+) (ns|us) \| ([\d.]+) (ns|us) \|", line)
         if m:
-            scale = 1000.0 if m.group(6) == "us" else 1.0
-            rows.setdefault((m.group(1), m.group(2)), {}).setdefault(platform, []).append(float(m.group(5)) * scale)
-print("| call | FMU | linux64 median (ns), 3 rounds | win64 under Wine median (ns), 3 rounds | win64 / linux64 |")
+            scale = 1000.0 if m.group(4) == "us" else 1.0
+            by = rows.setdefault((m.group(1), m.group(2)), {}).setdefault(platform, [])
+            by.append((float(m.group(3)) * scale, float(m.group(5)) * scale))
+print("| call | FMU | linux64 min / median (ns) | win64 under Wine min / median (ns) | win64 / linux64, min / median |")
 print("|---|---|---|---|---|")
 for (call, build), by in rows.items():
     if "linux64" in by and "win64" in by:
-        ratio = statistics.median(by["win64"]) / statistics.median(by["linux64"])
-        print(f"| {call} | {build} | {' / '.join(f'{v:.1f}' for v in by['linux64'])} | "
-              f"{' / '.join(f'{v:.1f}' for v in by['win64'])} | {ratio:.2f} |")
+        (lmin, lmed), (wmin, wmed) = ((min(v[0] for v in by[p]), statistics.median(v[1] for v in by[p]))
+                                      for p in ("linux64", "win64"))
+        print(f"| {call} | {build} | {lmin:.1f} / {lmed:.1f} | {wmin:.1f} / {wmed:.1f} | "
+              f"{wmin / lmin:.2f} / {wmed / lmed:.2f} |")
 EOF
 echo
 tail -n 3 "$work/linux64-1.md"
