@@ -4,7 +4,7 @@ per platform runs every case (tests/wine.py); the tests compare what the two pri
 
 - the binaries' exports and the description each binary carries (the archive's modelDescription.xml, byte
   for byte);
-- the four-instance loop of tests/cosim.py on S1 under both gains and one scenario of each law kind, 30 s at
+- the four-instance loop of python/src/syncfmu/cosim.py on S1 under both gains and one scenario of each law kind, 30 s at
   1 ms: the same trajectory, bit for bit, on both platforms, and the linux64 run equals fmpy's;
 - the bad-input matrix (tools/c-master/probe.c): the same statuses and log lines;
 - model exchange: the plant's derivatives and directional derivatives, the controller's, and the law's
@@ -21,7 +21,7 @@ from fmpy.validation import validate_fmu
 
 import wine
 from conftest import DIST, REPO
-from cosim import FIELDS, load_gains, load_scenario
+from syncfmu import FIELDS, load_gains, load_scenario
 
 # Skipped only when asked for (SYNCFMU_NO_WIN64=1); a machine that merely lacks Wine or the DLLs fails.
 pytestmark = pytest.mark.skipif(wine.opted_out(), reason="SYNCFMU_NO_WIN64 is set: no win64 binaries")
@@ -184,7 +184,7 @@ def test_win64_under_wine_runs_the_loop_as_linux64(runs, name, gains, solver):
 
 
 def test_the_c_master_runs_the_loop_as_fmpy_does(runs, simulate):
-    # The C master is the loop of tests/cosim.py: on linux64 its S1 equals fmpy's bit for bit.
+    # The C master is the loop of python/src/syncfmu/cosim.py: on linux64 its S1 equals fmpy's bit for bit.
     ours = trajectory(runs["linux64"][1], "s1", "default", "dopri5")
     fmpy_run = simulate("s1", "default", 0.001)
     theirs = fmpy_run.view(np.float64).reshape(len(fmpy_run), len(FIELDS))

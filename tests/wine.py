@@ -96,7 +96,7 @@ def real(x: float) -> str:
 
 
 def settings(scenario: dict, k) -> list[str]:
-    """The start values tests/cosim.py gives the four instances of a scenario, as the master's lines."""
+    """The start values python/src/syncfmu/cosim.py gives the four instances of a scenario, as the master's lines."""
     lines = []
 
     def put(who: str, name: str, value):

@@ -5,7 +5,7 @@
  *   load DIR                 the three FMUs unpacked in DIR/<modelIdentifier>/
  *   exports                  the standard names each binary lacks, its fmi2GetTypesPlatform and Version
  *   describe ID FILE         writes what the binary of ID says its modelDescription.xml is
- *   cosim FILE H N           the four-instance loop of tests/cosim.py, N steps of H (its bits, hex); the
+ *   cosim FILE H N           the four-instance loop of python/src/syncfmu/cosim.py, N steps of H (its bits, hex); the
  *                            settings follow ("set ...", "end"); FILE gets one row of 16 doubles a point
  *   probe                    the bad-input matrix (probe.c)
  *   me                       model exchange at a few points (me.c)
@@ -117,7 +117,7 @@ void apply_settings(const Fmu *f, fmi2Component c, const Setting *settings, int 
     }
 }
 
-/* The loop of tests/cosim.py (fixed step): read law, master and slave outputs at t -> set the controller's
+/* The loop of python/src/syncfmu/cosim.py (fixed step): read law, master and slave outputs at t -> set the controller's
  * inputs -> read u -> set the slave's u and both plants' alpha -> doStep every FMU from t to t + h. A step
  * that fails ends the run (the rows up to it are written). */
 static void cosim(const char *file, double h, long n, const Setting *settings, int n_settings) {

@@ -104,7 +104,7 @@ void law_events(const Setting *settings, int n, double duration) {
     check(f->EnterInitializationMode(c), "fmi2EnterInitializationMode");
     apply_settings(f, c, settings, n, LAW);
     check(f->ExitInitializationMode(c), "fmi2ExitInitializationMode");
-    /* Event mode after initialization, and at every time event the law announces (tests/cosim.py's
+    /* Event mode after initialization, and at every time event the law announces (python/src/syncfmu/cosim.py's
      * continuous master: enter event mode, set the time, iterate the discrete states). */
     for (;;) {
         memset(&info, 0, sizeof info);
