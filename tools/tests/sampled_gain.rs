@@ -79,7 +79,7 @@ fn alpha_of(s: &Scenario) -> Option<impl Fn(f64) -> f64> {
     };
     let law = real("law")? as i64;
     let period = real("sample_period").unwrap_or(0.0);
-    let held = move |t: f64| if period > 0.0 { laws::sample_index(t, period) as f64 * period } else { t };
+    let held = move |t: f64| if period > 0.0 { laws::sample_index(t, period) * period } else { t };
     let at: Box<dyn Fn(f64) -> f64> = match law {
         1 => {
             let steps: Vec<(f64, f64)> = (1..=real("step_count")? as usize)
@@ -99,7 +99,9 @@ fn alpha_of(s: &Scenario) -> Option<impl Fn(f64) -> f64> {
         }
         4 => {
             let (seed, lo, hi) = (real("seed")? as u64, real("random_low")?, real("random_high")?);
-            Box::new(move |t| lo + (hi - lo) * laws::splitmix64_uniform(seed, laws::sample_index(t, period)))
+            Box::new(move |t| {
+                lo + (hi - lo) * laws::splitmix64_uniform(seed, laws::draw_index(laws::sample_index(t, period)))
+            })
         }
         _ => return None,
     };
