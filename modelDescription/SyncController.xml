@@ -1,7 +1,10 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SyncController" guid="{862f325c-24ad-5727-bf8d-faff35f49071}" description="Nonlinear state-feedback synchronization of two unified chaotic systems (Pan, Das &amp; Routh)" version="0.1.0" generationTool="syncfmu fmu-runtime 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SyncController" guid="{fcae8cc7-3953-5a65-abb8-c946ce9c3000}" description="Nonlinear state-feedback synchronization of two unified chaotic systems (Pan, Das &amp; Routh)" version="0.1.0" generationTool="syncfmu fmu-runtime 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="SyncController" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
-  <CoSimulation modelIdentifier="SyncController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <CoSimulation modelIdentifier="SyncController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="6" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <UnitDefinitions>
+    <Unit name="1"/>
+  </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings: the computation goes on, something is not quite right"/>
     <Category name="logStatusDiscard" description="A step that could not be completed (fmi2Discard)"/>
@@ -63,21 +66,24 @@
     <ScalarVariable name="e_norm" valueReference="16" description="Euclidean norm of the error" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
+    <ScalarVariable name="alpha" valueReference="17" description="The plants' alpha (the switching law's): u's output derivatives follow the closed loop at this alpha, held over the step; u itself does not depend on it" causality="input" variability="continuous">
+      <Real unit="1" start="0.0" min="0.0" max="1.0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="11" dependencies="1 2 3 4 5 6 7"/>
-      <Unknown index="12" dependencies="1 2 3 4 5 6 7"/>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 7"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 7 18"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7 18"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 7 18"/>
       <Unknown index="14" dependencies="1 4"/>
       <Unknown index="15" dependencies="2 5"/>
       <Unknown index="16" dependencies="3 6"/>
       <Unknown index="17" dependencies="1 2 3 4 5 6"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="11" dependencies="1 2 3 4 5 6 7 8 9 10"/>
-      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10"/>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 7 8 9 10 18"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8 9 10 18"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 18"/>
       <Unknown index="14" dependencies="1 4"/>
       <Unknown index="15" dependencies="2 5"/>
       <Unknown index="16" dependencies="3 6"/>

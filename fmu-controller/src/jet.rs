@@ -86,10 +86,30 @@ pub fn taylor<const N: usize>(k: &[f64; 3], alpha: f64, m: &State, s: &State) ->
 /// u^(j)(t_k) for j = 1..=[`MAX_ORDER`] (row j - 1): the derivatives of the continuous closed loop's u at
 /// master m and slave s, alpha held. A disabled controller's are zero (the caller's business: u is 0).
 pub fn control_derivatives(k: &[f64; 3], alpha: f64, m: &State, s: &State) -> [State; MAX_ORDER] {
-    let jet = taylor::<{ MAX_ORDER + 1 }>(k, alpha, m, s);
+    derivatives_of(&taylor::<{ MAX_ORDER + 1 }>(k, alpha, m, s))
+}
+
+/// [`control_derivatives`] up to `order` only (rows from `order` on are 0; an order above [`MAX_ORDER`]
+/// is taken as MAX_ORDER): the work of the recursion grows as the order squared, and an importer that asks
+/// for the first derivative alone should not pay for the sixth. The same values, bit for bit, as the
+/// rows of [`control_derivatives`] up to `order`.
+pub fn control_derivatives_to(order: usize, k: &[f64; 3], alpha: f64, m: &State, s: &State) -> [State; MAX_ORDER] {
+    match order {
+        0 => [[0.0; 3]; MAX_ORDER],
+        1 => derivatives_of(&taylor::<2>(k, alpha, m, s)),
+        2 => derivatives_of(&taylor::<3>(k, alpha, m, s)),
+        3 => derivatives_of(&taylor::<4>(k, alpha, m, s)),
+        4 => derivatives_of(&taylor::<5>(k, alpha, m, s)),
+        5 => derivatives_of(&taylor::<6>(k, alpha, m, s)),
+        _ => control_derivatives(k, alpha, m, s),
+    }
+}
+
+/// u^(j) = j! (u)_j for the orders the jet holds (j = 1..N-1), 0 above them.
+fn derivatives_of<const N: usize>(jet: &Jet<N>) -> [State; MAX_ORDER] {
     let mut out = [[0.0; 3]; MAX_ORDER];
     let mut factorial = 1.0;
-    for (j, row) in out.iter_mut().enumerate() {
+    for (j, row) in out.iter_mut().enumerate().take(N.saturating_sub(1)) {
         factorial *= (j + 1) as f64;
         *row = jet.control[j + 1].map(|c| c * factorial);
     }
@@ -163,6 +183,19 @@ mod tests {
         for j in 1..=MAX_ORDER {
             factorial *= j as f64;
             assert_eq!(d[j - 1], jet.control[j].map(|c| c * factorial));
+        }
+    }
+
+    #[test]
+    fn a_lower_order_gives_the_same_rows_and_zeros_above() {
+        let k = [-8.4, -40.0, -0.28];
+        let (m, s) = ([1.5, -2.0, 30.0], [4.0, 5.5, 21.0]);
+        let all = control_derivatives(&k, 0.6, &m, &s);
+        for order in 0..=MAX_ORDER + 1 {
+            let some = control_derivatives_to(order, &k, 0.6, &m, &s);
+            for j in 0..MAX_ORDER {
+                assert_eq!(some[j], if j < order { all[j] } else { [0.0; 3] }, "order {order}, row {j}");
+            }
         }
     }
 

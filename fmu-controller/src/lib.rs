@@ -1,6 +1,7 @@
 //! `SyncController`: the paper's synchronizing state feedback as an FMI 2.0 co-simulation FMU. Stateless:
-//! its outputs follow its inputs at once (direct feedthrough). The law is in [`law`]; this file is the
-//! variable table and its evaluation.
+//! its outputs follow its inputs at once (direct feedthrough). The law is in [`law`], u's time derivatives
+//! along the continuous closed loop (fmi2GetRealOutputDerivatives, for a Taylor hold) in [`jet`]; this
+//! file is the variable table and its evaluation.
 
 pub mod jet;
 pub mod law;
@@ -10,12 +11,17 @@ pub mod gains {
     include!(concat!(env!("OUT_DIR"), "/gains.rs"));
 }
 
+use fmu_runtime::model::{Derivatives, Requests};
 use fmu_runtime::{variables, Model, ModelInfo, StepFailure, Values, Variable};
 
 const STATES: &[Var] = &[Var::Xm, Var::Ym, Var::Zm, Var::Xs, Var::Ys, Var::Zs];
-const U_DEPENDS: &[Var] = &[Var::Xm, Var::Ym, Var::Zm, Var::Xs, Var::Ys, Var::Zs, Var::Enable];
+/// u's value does not depend on alpha, its derivatives do (the closed loop's rates): alpha is listed so
+/// that an importer that orders its connections by these dependencies (OMSimulator) sets alpha before it
+/// reads u and its derivatives. Listing a dependency that is not there is allowed (du/dalpha = 0).
+const U_DEPENDS: &[Var] = &[Var::Xm, Var::Ym, Var::Zm, Var::Xs, Var::Ys, Var::Zs, Var::Enable, Var::Alpha];
 const U_INITIAL: &[Var] =
-    &[Var::Xm, Var::Ym, Var::Zm, Var::Xs, Var::Ys, Var::Zs, Var::Enable, Var::K1, Var::K2, Var::K3];
+    &[Var::Xm, Var::Ym, Var::Zm, Var::Xs, Var::Ys, Var::Zs, Var::Enable, Var::Alpha, Var::K1, Var::K2, Var::K3];
+const U: [Var; 3] = [Var::U1, Var::U2, Var::U3];
 
 variables! {
     /// The controller's variables; the discriminant is the value reference.
@@ -37,6 +43,8 @@ variables! {
         E2 => Variable::real("e2").output(&[Var::Ym, Var::Ys], &[Var::Ym, Var::Ys]).describe("Error ys - ym"),
         E3 => Variable::real("e3").output(&[Var::Zm, Var::Zs], &[Var::Zm, Var::Zs]).describe("Error zs - zm"),
         ENorm => Variable::real("e_norm").output(STATES, STATES).describe("Euclidean norm of the error"),
+        Alpha => Variable::real("alpha").input(0.0).range(0.0, 1.0).unit("1")
+            .describe("The plants' alpha (the switching law's): u's output derivatives follow the closed loop at this alpha, held over the step; u itself does not depend on it"),
     }
 }
 
@@ -66,7 +74,7 @@ impl Model for SyncController {
         let (m, s) = states(v);
         let u = if v.boolean(Var::Enable) { law::control(&gain(v), &m, &s) } else { [0.0; 3] };
         let e = law::error(&m, &s);
-        for (var, x) in [Var::U1, Var::U2, Var::U3].into_iter().zip(u) {
+        for (var, x) in U.into_iter().zip(u) {
             v.set_real(var, x);
         }
         for (var, x) in [Var::E1, Var::E2, Var::E3].into_iter().zip(e) {
@@ -80,7 +88,36 @@ impl Model for SyncController {
         Ok(())
     }
 
+    /// maxOutputDerivativeOrder: u1..u3 to [`jet::MAX_ORDER`] (why that order: docs/taylor-hold.md).
+    const OUTPUT_DERIVATIVES: Derivatives<Var> = Derivatives { max_order: jet::MAX_ORDER, variables: &U };
+
+    /// u^(j) at the current inputs along the continuous closed loop, alpha held ([`jet`]); all 0 when the
+    /// controller is off (u is 0 then, whatever the states do). The jet is computed once, to the highest
+    /// order asked for.
+    fn output_derivatives(
+        v: &Values<Var>,
+        _t: f64,
+        requests: Requests<'_, Var>,
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        if !v.boolean(Var::Enable) {
+            out.fill(0.0);
+            return Ok(());
+        }
+        let (m, s) = states(v);
+        let d = jet::control_derivatives_to(requests.max_order(), &gain(v), v.real(Var::Alpha), &m, &s);
+        for (slot, (var, order)) in out.iter_mut().zip(requests.iter()) {
+            let i = U.iter().position(|&u| u == var).expect("the runtime asks for declared outputs only");
+            *slot = d[order - 1][i];
+        }
+        Ok(())
+    }
+
     fn partial_derivative(v: &Values<Var>, unknown: Var, known: Var) -> Option<f64> {
+        // u's value does not depend on alpha (U_DEPENDS lists it for its derivatives' sake).
+        if known == Var::Alpha && U.contains(&unknown) {
+            return Some(0.0);
+        }
         let (m, s) = states(v);
         let e = law::error(&m, &s);
         // The gains, knowns during initialization (the runtime asks only for the u they are declared for):

@@ -8,6 +8,7 @@
 pub mod ode;
 pub mod physics;
 
+use fmu_runtime::model::{Derivatives, InputDerivatives};
 use fmu_runtime::{variables, Model, ModelInfo, StepFailure, Values, Variable};
 use ode::dopri5::Tolerances;
 use ode::input::{self, InputPolynomial, Solver};
@@ -65,6 +66,21 @@ fn read(v: &Values<Var>, vars: [Var; 3]) -> [f64; 3] {
     vars.map(|var| v.real(var))
 }
 
+/// The step with u as this polynomial, alpha held, by the integrator the parameters choose; the state
+/// is written only once the integrator succeeded.
+fn step(v: &mut Values<Var>, t: f64, h: f64, u: InputPolynomial) -> Result<(), StepFailure> {
+    let solver = match v.integer(Var::Solver) {
+        1 => Solver::Rk4 { substep: v.real(Var::FixedStep) },
+        _ => Solver::DormandPrince(Tolerances { rel_tol: v.real(Var::RelTol), abs_tol: v.real(Var::AbsTol) }),
+    };
+    let x =
+        input::step(solver, v.real(Var::Alpha), read(v, STATE), t, h, &u).map_err(|e| StepFailure(e.to_string()))?;
+    for (state, value) in STATE.into_iter().zip(x) {
+        v.set_real(state, value);
+    }
+    Ok(())
+}
+
 impl Model for UnifiedChaoticSystem {
     type Var = Var;
     const INFO: ModelInfo = ModelInfo {
@@ -97,19 +113,32 @@ impl Model for UnifiedChaoticSystem {
         }
     }
 
+    /// With no input derivatives set: u held over the step (zero-order hold).
     fn do_step(v: &mut Values<Var>, t: f64, h: f64) -> Result<(), StepFailure> {
-        // Inputs are held over the step (zero-order hold): alpha and u are read once.
-        let u = InputPolynomial::held(read(v, CONTROL));
-        let solver = match v.integer(Var::Solver) {
-            1 => Solver::Rk4 { substep: v.real(Var::FixedStep) },
-            _ => Solver::DormandPrince(Tolerances { rel_tol: v.real(Var::RelTol), abs_tol: v.real(Var::AbsTol) }),
-        };
-        let result = input::step(solver, v.real(Var::Alpha), read(v, STATE), t, h, &u);
-        let x = result.map_err(|e| StepFailure(e.to_string()))?;
-        for (state, value) in STATE.into_iter().zip(x) {
-            v.set_real(state, value);
+        step(v, t, h, InputPolynomial::held(read(v, CONTROL)))
+    }
+
+    /// canInterpolateInputs: u1..u3 take derivatives up to the controller's order; alpha takes them too (an
+    /// importer that interpolates every continuous input is not refused) and is held all the same, as the
+    /// controller's derivatives assume (ode/input.rs says why).
+    const INPUT_DERIVATIVES: Derivatives<Var> =
+        Derivatives { max_order: input::MAX_INPUT_ORDER, variables: &[Var::U1, Var::U2, Var::U3, Var::Alpha] };
+
+    /// u over the step as the Taylor polynomial of the derivatives set for it, up to the highest order
+    /// set (the coefficients above it are 0): with none set, the held step, bit for bit.
+    fn do_step_with_derivatives(
+        v: &mut Values<Var>,
+        t: f64,
+        h: f64,
+        derivatives: &InputDerivatives<Var>,
+    ) -> Result<(), StepFailure> {
+        let order = derivatives.highest_order(&CONTROL);
+        let mut rows = [[0.0; 3]; input::MAX_INPUT_ORDER];
+        for (j, row) in rows.iter_mut().enumerate().take(order) {
+            *row = CONTROL.map(|u| derivatives.value(u, j + 1));
         }
-        Ok(())
+        let u = InputPolynomial::from_derivatives(read(v, CONTROL), &rows[..order]).expect("declared orders only");
+        step(v, t, h, u)
     }
 
     /// Derivatives with respect to states, controls and alpha; the states (outputs) with respect to

@@ -5,7 +5,7 @@
 use super::log::{Logger, Sink};
 use super::state::{Interface, State};
 use super::status::Status;
-use crate::model::{Model, Values};
+use crate::model::{InputDerivatives, Model, Values};
 
 pub struct Instance<M: Model, S: Sink> {
     pub(crate) logger: Logger<S>,
@@ -24,6 +24,8 @@ pub struct Instance<M: Model, S: Sink> {
     pub(crate) terminated: bool,
     /// Inputs or parameters changed since the calculated values were last brought up to date.
     pub(crate) dirty: bool,
+    /// The input derivatives set for the next step (core/time_derivatives.rs).
+    pub(crate) input_derivatives: InputDerivatives<M::Var>,
 }
 
 impl<M: Model, S: Sink> Instance<M, S> {
@@ -40,6 +42,7 @@ impl<M: Model, S: Sink> Instance<M, S> {
             stop_time: None,
             terminated: false,
             dirty: true,
+            input_derivatives: InputDerivatives::none(M::INPUT_DERIVATIVES),
         }
     }
 

@@ -64,6 +64,7 @@ impl<M: Model, S: Sink> Instance<M, S> {
     pub fn reset(&mut self) -> Outcome {
         self.logger.reset();
         self.values = Values::start();
+        self.input_derivatives.clear();
         self.time = 0.0;
         self.start_time = 0.0;
         self.stop_time = None;

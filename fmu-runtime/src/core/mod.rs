@@ -16,6 +16,7 @@
 //! | step.rs | co-simulation's step | evaluate, instance, log, state, status, time, model |
 //! | continuous.rs | model exchange: time, states, derivatives, event indicators, event iteration | instance, log, state, status, time, model |
 //! | derivatives.rs | directional derivatives | instance, log, state, status, model |
+//! | time_derivatives.rs | co-simulation's input derivatives (for the next step) and output derivatives | instance, log, status, model |
 //! | snapshot.rs | [`Snapshot`](snapshot::Snapshot): an FMU state, its restore, its byte format (untrusted input) | instance, log, state, status, time, model |
 
 mod access;
@@ -30,6 +31,7 @@ pub mod state;
 pub mod status;
 mod step;
 pub mod time;
+mod time_derivatives;
 
 pub use instance::Instance;
 pub use state::{Interface, State};

@@ -2,7 +2,7 @@
 //! serialized form, which is untrusted input (an importer may hand back any bytes). The handles the
 //! importer holds are ffi/handles.rs's.
 //!
-//! Byte format, version 1, little-endian, never a raw memory copy:
+//! Byte format, version 2, little-endian, never a raw memory copy:
 //!
 //! | field | bytes |
 //! |---|---|
@@ -12,6 +12,7 @@
 //! | state code (u8), terminated (u8), stop time defined (u8) | 3 |
 //! | time, start time, stop time (f64) | 24 |
 //! | number of values (u32), values (f64 each, value-reference order) | 4 + 8 m |
+//! | number of input derivatives (u32), input derivatives (f64 each: per declared input, orders 1..max) | 4 + 8 d |
 //! | CRC-32 of everything before it (u32) | 4 |
 //!
 //! A blob from another model, another table (GUID), a truncated or corrupted one is refused; so is one
@@ -22,10 +23,11 @@ use super::log::Sink;
 use super::state::State;
 use super::status::{error, Notice};
 use super::time::{check_experiment, check_time, is_past_stop};
-use crate::model::{Model, Values, VariableSet};
+use crate::model::{InputDerivatives, Model, Values, VariableSet};
 
 const MAGIC: &[u8; 8] = b"SYNCFMU\0";
-const FORMAT_VERSION: u32 = 1;
+/// 2: the input derivatives set for the next step were added (version 1 had none).
+const FORMAT_VERSION: u32 = 2;
 
 /// An FMU state in memory, handed to the importer behind a handle (ffi/handles.rs).
 pub struct Snapshot<M: Model> {
@@ -36,6 +38,7 @@ pub struct Snapshot<M: Model> {
     pub(crate) start_time: f64,
     pub(crate) stop_time: Option<f64>,
     pub(crate) values: Values<M::Var>,
+    pub(crate) input_derivatives: InputDerivatives<M::Var>,
 }
 
 impl<M: Model> Snapshot<M> {
@@ -48,6 +51,7 @@ impl<M: Model> Snapshot<M> {
             start_time: instance.start_time,
             stop_time: instance.stop_time,
             values: instance.values.clone(),
+            input_derivatives: instance.input_derivatives.clone(),
         }
     }
 
@@ -59,6 +63,7 @@ impl<M: Model> Snapshot<M> {
         instance.stop_time = self.stop_time;
         instance.terminated = self.terminated;
         instance.values.copy_from(&self.values);
+        instance.input_derivatives.clone_from(&self.input_derivatives);
         instance.dirty = true;
     }
 
@@ -77,13 +82,19 @@ impl<M: Model> Snapshot<M> {
         for x in values {
             b.extend_from_slice(&x.to_le_bytes());
         }
+        let derivatives = self.input_derivatives.as_slice();
+        b.extend_from_slice(&(derivatives.len() as u32).to_le_bytes());
+        for x in derivatives {
+            b.extend_from_slice(&x.to_le_bytes());
+        }
         let crc = crc32fast::hash(&b);
         b.extend_from_slice(&crc.to_le_bytes());
         b
     }
 
     pub fn serialized_size(&self) -> usize {
-        8 + 4 + 4 + self.guid.len() + 3 + 24 + 4 + 8 * self.values.as_slice().len() + 4
+        let (values, derivatives) = (self.values.as_slice().len(), self.input_derivatives.as_slice().len());
+        8 + 4 + 4 + self.guid.len() + 3 + 24 + 4 + 8 * values + 4 + 8 * derivatives + 4
     }
 
     /// Reads a blob written by [`Snapshot::serialize`] for a model with this GUID.
@@ -122,6 +133,13 @@ impl<M: Model> Snapshot<M> {
             return Err(corrupt(&format!("{count} values, the model has {}", M::Var::ALL.len())));
         }
         let slots = (0..count).map(|_| r.f64()).collect::<Result<Vec<_>, _>>()?;
+        let declared = M::INPUT_DERIVATIVES;
+        let expected = declared.max_order * declared.variables.len();
+        let count = r.u32()? as usize;
+        if count != expected {
+            return Err(corrupt(&format!("{count} input derivatives, the model has {expected}")));
+        }
+        let derivatives = (0..count).map(|_| r.f64()).collect::<Result<Vec<_>, _>>()?;
         if !r.0.is_empty() {
             return Err(corrupt(&format!("{} trailing bytes", r.0.len())));
         }
@@ -133,6 +151,8 @@ impl<M: Model> Snapshot<M> {
             start_time,
             stop_time: stop_defined.then_some(stop),
             values: Values::from_slots(slots).ok_or_else(|| corrupt("value count"))?,
+            input_derivatives: InputDerivatives::from_slice(declared, &derivatives)
+                .ok_or_else(|| corrupt("input derivative count"))?,
         };
         snapshot.check_content().map_err(|why| corrupt(&why))?;
         Ok(snapshot)
@@ -171,6 +191,10 @@ impl<M: Model> Snapshot<M> {
         }
         if let Some(why) = M::Var::ALL.iter().find_map(|&v| v.spec().check_value(self.values.real(v))) {
             return Err(why);
+        }
+        // As fmi2SetRealInputDerivatives checks them.
+        if let Some(d) = self.input_derivatives.as_slice().iter().find(|d| !d.is_finite()) {
+            return Err(format!("an input derivative is {d:?}, not a finite number"));
         }
         if initialized {
             M::validate(&self.values)?;

@@ -1,5 +1,5 @@
-//! Co-simulation's step: the model advanced over one communication step, its outputs checked, the state
-//! of the step's start kept if it fails.
+//! Co-simulation's step: the model advanced over one communication step (with the input derivatives set
+//! for it, if the model takes them), its outputs checked, the state of the step's start kept if it fails.
 
 use super::evaluate::invalid_output;
 use super::instance::Instance;
@@ -39,7 +39,12 @@ impl<M: Model, S: Sink> Instance<M, S> {
         if !M::STEP_WRITES_ONLY_ON_SUCCESS {
             self.saved.copy_calculated_from(&self.values);
         }
-        let outcome = M::do_step(&mut self.values, t, h).map_err(|failure| failure.0);
+        let outcome = if M::INPUT_DERIVATIVES.any() {
+            M::do_step_with_derivatives(&mut self.values, t, h, &self.input_derivatives)
+        } else {
+            M::do_step(&mut self.values, t, h)
+        }
+        .map_err(|failure| failure.0);
         // A model whose step writes only on success promises valid outputs when it succeeds (nothing could
         // be put back otherwise); every other model's outputs are checked here, as an evaluation's are.
         let checked = if M::STEP_WRITES_ONLY_ON_SUCCESS {
@@ -51,6 +56,10 @@ impl<M: Model, S: Sink> Instance<M, S> {
             Ok(()) => {
                 self.time = t + h;
                 self.dirty = true;
+                // Set for this step only (core/time_derivatives.rs); a failed step keeps them with its start.
+                if M::INPUT_DERIVATIVES.any() {
+                    self.input_derivatives.clear();
+                }
                 Ok(())
             }
             Err(why) => {

@@ -335,8 +335,8 @@ fn document<M: Model>(guid: String, starts: Starts<M::Var>) -> FmiModelDescripti
             model_identifier: M::INFO.identifier,
             needs_execution_tool: false,
             variable_step: true,
-            interpolate_inputs: false,
-            max_output_derivative_order: 0,
+            interpolate_inputs: M::INPUT_DERIVATIVES.any(),
+            max_output_derivative_order: M::OUTPUT_DERIVATIVES.max_order as u32,
             asynchronous: false,
             common: Capabilities::of::<M>(),
         },
@@ -400,7 +400,10 @@ pub fn model_description<M: Model>() -> String {
 /// The modelDescription.xml of a binary built with these start values (its own table then holds them,
 /// so its GUID is this description's).
 pub fn model_description_with<M: Model>(starts: Starts<M::Var>) -> String {
-    if let Err(e) = check_table::<M::Var>() {
+    let checked = check_table::<M::Var>()
+        .and_then(|()| M::INPUT_DERIVATIVES.check(Causality::Input))
+        .and_then(|()| M::OUTPUT_DERIVATIVES.check(Causality::Output));
+    if let Err(e) = checked {
         panic!("{}: invalid variable table: {e}", M::INFO.identifier);
     }
     render(&document::<M>(guid_with::<M>(starts), starts))

@@ -1,11 +1,11 @@
-//! The functions only FMI 2.0 co-simulation has (§4.2): the step, its cancellation and status, and the
-//! input and output derivatives this FMU does not offer.
+//! The functions only FMI 2.0 co-simulation has (§4.2): the input and output derivatives
+//! (core/time_derivatives.rs), the step, its cancellation and status.
 
 use super::call::Call;
 use super::common::with_instance;
 use super::types::*;
 use crate::core::{error, Notice};
-use crate::ffi::args::out;
+use crate::ffi::args::{null, out, slice, slice_mut};
 use crate::model::Model;
 use std::ffi::c_int;
 
@@ -15,16 +15,19 @@ use std::ffi::c_int;
 #[inline]
 pub unsafe fn set_real_input_derivatives<M: Model>(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _n: usize,
-    _order: *const fmi2Integer,
-    _value: *const fmi2Real,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
 ) -> fmi2Status {
     // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
     // the calls below rely on.
     unsafe {
-        with_instance::<M>(c, Call::SetRealInputDerivatives, |_| {
-            Err(error("not supported: canInterpolateInputs is false, inputs are held over each step"))
+        with_instance::<M>(c, Call::SetRealInputDerivatives, |inst| {
+            let vrs = slice(vr, n).ok_or_else(|| null("vr[]"))?;
+            let orders = slice(order, n).ok_or_else(|| null("order[]"))?;
+            let values = slice(value, n).ok_or_else(|| null("value[]"))?;
+            inst.set_input_derivatives(vrs, orders, values)
         })
     }
 }
@@ -35,16 +38,19 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
 #[inline]
 pub unsafe fn get_real_output_derivatives<M: Model>(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _n: usize,
-    _order: *const fmi2Integer,
-    _value: *mut fmi2Real,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
 ) -> fmi2Status {
     // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
     // the calls below rely on.
     unsafe {
-        with_instance::<M>(c, Call::GetRealOutputDerivatives, |_| {
-            Err(error("not supported: maxOutputDerivativeOrder is 0"))
+        with_instance::<M>(c, Call::GetRealOutputDerivatives, |inst| {
+            let vrs = slice(vr, n).ok_or_else(|| null("vr[]"))?;
+            let orders = slice(order, n).ok_or_else(|| null("order[]"))?;
+            let out = slice_mut(value, n).ok_or_else(|| null("value[]"))?;
+            inst.get_output_derivatives(vrs, orders, out)
         })
     }
 }

@@ -11,14 +11,17 @@
 //! | table.rs | [`VariableSet`], `variables!`, the continuous states | variable, rules |
 //! | values.rs | [`Values`] | table |
 //! | check.rs | [`check_table`], the rules' agreement with the declarations | variable, rules, table |
+//! | derivatives.rs | [`Derivatives`] (which inputs and outputs have time derivatives), [`InputDerivatives`], [`Requests`] | variable, table |
 
 mod check;
+pub mod derivatives;
 pub mod rules;
 pub mod table;
 mod values;
 pub mod variable;
 
 pub use check::{check_table, disagreement};
+pub use derivatives::{Derivatives, InputDerivatives, Requests};
 pub use table::{continuous_states, is_continuous_state, number_of_states, VariableSet};
 pub use values::Values;
 pub use variable::*;
@@ -109,6 +112,40 @@ pub trait Model: 'static {
     /// Co-simulation: advances the model from `t` to `t + h`, inputs held. On `Err`, the runtime keeps
     /// the values of `t`.
     fn do_step(values: &mut Values<Self::Var>, t: f64, h: f64) -> Result<(), StepFailure>;
+
+    /// `canInterpolateInputs` (co-simulation): the inputs whose time derivatives at the step's start
+    /// fmi2SetRealInputDerivatives takes, and the highest order. The runtime checks every call against it,
+    /// keeps what was set for the next step (docs/taylor-hold.md, "What the plant takes") and calls
+    /// [`Model::do_step_with_derivatives`] instead of [`Model::do_step`].
+    const INPUT_DERIVATIVES: Derivatives<Self::Var> = Derivatives::NONE;
+
+    /// The step of a model that declares [`Model::INPUT_DERIVATIVES`]: as [`Model::do_step`], each declared
+    /// input following the Taylor polynomial of `derivatives` about `t` (those not set are 0, so with none
+    /// set it is the held step). Only called for such a model; the default is the held step.
+    fn do_step_with_derivatives(
+        values: &mut Values<Self::Var>,
+        t: f64,
+        h: f64,
+        _derivatives: &InputDerivatives<Self::Var>,
+    ) -> Result<(), StepFailure> {
+        Self::do_step(values, t, h)
+    }
+
+    /// `maxOutputDerivativeOrder` (co-simulation): the outputs whose time derivatives
+    /// fmi2GetRealOutputDerivatives gives, and the highest order.
+    const OUTPUT_DERIVATIVES: Derivatives<Self::Var> = Derivatives::NONE;
+
+    /// The time derivatives of outputs at the current values and time (outputs up to date): `out[i]` for
+    /// the i-th request. The runtime has checked the requests against [`Model::OUTPUT_DERIVATIVES`] and
+    /// checks that every value is finite. `Err` names why these derivatives cannot be given here.
+    fn output_derivatives(
+        _values: &Values<Self::Var>,
+        _t: f64,
+        _requests: Requests<'_, Self::Var>,
+        _out: &mut [f64],
+    ) -> Result<(), String> {
+        Err("this model gives no output derivatives".into())
+    }
 
     /// d(unknown)/d(known) at the current values, for outputs (and, in model exchange, state
     /// derivatives) with respect to inputs (and continuous states); during initialization also with

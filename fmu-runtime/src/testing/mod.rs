@@ -316,6 +316,19 @@ impl<M: Model> Harness<M> {
         };
         (status, out)
     }
+    pub fn set_input_derivatives(&self, vrs: &[u32], orders: &[i32], values: &[f64]) -> fmi2Status {
+        assert!(vrs.len() == orders.len() && vrs.len() == values.len());
+        let (v, o, x) = (vrs.as_ptr(), orders.as_ptr(), values.as_ptr());
+        unsafe { ffi::set_real_input_derivatives::<M>(self.component, v, vrs.len(), o, x) }
+    }
+    pub fn get_output_derivatives(&self, vrs: &[u32], orders: &[i32]) -> (fmi2Status, Vec<f64>) {
+        assert_eq!(vrs.len(), orders.len());
+        let mut out = vec![f64::NAN; vrs.len()];
+        let (v, o) = (vrs.as_ptr(), orders.as_ptr());
+        let status =
+            unsafe { ffi::get_real_output_derivatives::<M>(self.component, v, vrs.len(), o, out.as_mut_ptr()) };
+        (status, out)
+    }
     pub fn set_debug_logging(&self, on: bool, categories: &[&str]) -> fmi2Status {
         let owned: Vec<CString> = categories.iter().map(|c| CString::new(*c).unwrap()).collect();
         let pointers: Vec<fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
