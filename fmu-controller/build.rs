@@ -1,6 +1,8 @@
 //! Bakes the gain K into the controller: the start values of k1..k3 come from a gain file, the one named
 //! by SYNCFMU_GAINS (set by `cargo syncfmu package --gains FILE`) or the shipped default. The packager then
 //! asks the built binary for its modelDescription.xml, so the XML and its GUID carry this very K.
+//! SYNCFMU_MAX_OUTPUT_DERIVATIVE_ORDER (`package --max-output-derivative-order P`) sets the declared
+//! maxOutputDerivativeOrder below the jet's (the packaging for OMSimulator, docs/taylor-hold.md).
 
 use std::io::Write;
 
@@ -23,4 +25,17 @@ fn main() {
     // {:?} writes the shortest text that reads back to the same f64.
     writeln!(f, "/// The gain this binary was built with (from {path:?}).").unwrap();
     writeln!(f, "pub const K: [f64; 3] = [{:?}, {:?}, {:?}];", k[0], k[1], k[2]).unwrap();
+
+    println!("cargo:rerun-if-env-changed=SYNCFMU_MAX_OUTPUT_DERIVATIVE_ORDER");
+    let order = match std::env::var("SYNCFMU_MAX_OUTPUT_DERIVATIVE_ORDER") {
+        Ok(text) => {
+            let p: usize = text.trim().parse().unwrap_or_else(|_| {
+                panic!("SYNCFMU_MAX_OUTPUT_DERIVATIVE_ORDER = {text:?} is not an order (0, 1, 2, ...)")
+            });
+            format!("Some({p})")
+        }
+        Err(_) => "None".to_string(),
+    };
+    writeln!(f, "/// The declared maxOutputDerivativeOrder, if the packager chose one (None: the jet's own).").unwrap();
+    writeln!(f, "pub const DECLARED_OUTPUT_DERIVATIVE_ORDER: Option<usize> = {order};").unwrap();
 }

@@ -6,10 +6,19 @@
 pub mod jet;
 pub mod law;
 
-/// The gain baked in at build time (build.rs).
+/// The gain baked in at build time (build.rs), and the declared maxOutputDerivativeOrder if not the jet's.
 pub mod gains {
     include!(concat!(env!("OUT_DIR"), "/gains.rs"));
 }
+
+/// maxOutputDerivativeOrder: the jet's [`jet::MAX_ORDER`], or a lower order the packager chose (an importer
+/// that passes the declared order alone, OMSimulator's `--inputExtrapolation`, gets a correct hold only at
+/// order 1: docs/taylor-hold.md, "Other importers").
+pub const DECLARED_ORDER: usize = match gains::DECLARED_OUTPUT_DERIVATIVE_ORDER {
+    Some(p) => p,
+    None => jet::MAX_ORDER,
+};
+const _: () = assert!(DECLARED_ORDER <= jet::MAX_ORDER, "the declared order is above the jet's MAX_ORDER");
 
 use fmu_runtime::model::{Derivatives, Requests};
 use fmu_runtime::{variables, Model, ModelInfo, StepFailure, Values, Variable};
@@ -88,8 +97,9 @@ impl Model for SyncController {
         Ok(())
     }
 
-    /// maxOutputDerivativeOrder: u1..u3 to [`jet::MAX_ORDER`] (why that order: docs/taylor-hold.md).
-    const OUTPUT_DERIVATIVES: Derivatives<Var> = Derivatives { max_order: jet::MAX_ORDER, variables: &U };
+    /// maxOutputDerivativeOrder: u1..u3 to [`DECLARED_ORDER`] (why 6: docs/taylor-hold.md).
+    const OUTPUT_DERIVATIVES: Derivatives<Var> =
+        if DECLARED_ORDER == 0 { Derivatives::NONE } else { Derivatives { max_order: DECLARED_ORDER, variables: &U } };
 
     /// u^(j) at the current inputs along the continuous closed loop, alpha held ([`jet`]); all 0 when the
     /// controller is off (u is 0 then, whatever the states do). The jet is computed once, to the highest

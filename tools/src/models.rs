@@ -6,10 +6,12 @@ use fmu_runtime::description::model_description;
 use fmu_runtime::Model;
 use std::path::{Path, PathBuf};
 
-/// What a packaging run puts into the FMUs beyond the models themselves: the controller's gain.
+/// What a packaging run puts into the FMUs beyond the models themselves: the controller's gain, and the
+/// order of output derivatives it declares if not its jet's (the packaging for OMSimulator).
 pub struct Packaging {
     pub gains_path: PathBuf,
     pub gains: GainFile,
+    pub max_output_derivative_order: Option<usize>,
 }
 
 impl Packaging {
@@ -17,7 +19,7 @@ impl Packaging {
     pub fn with_gains(path: &Path) -> anyhow::Result<Self> {
         let gains = GainFile::read(path)?;
         let gains_path = path.canonicalize().map_err(|e| anyhow::anyhow!("gain file {}: {e}", path.display()))?;
-        Ok(Packaging { gains_path, gains })
+        Ok(Packaging { gains_path, gains, max_output_derivative_order: None })
     }
 
     /// With the shipped default gain.

@@ -16,10 +16,13 @@ const MODEL_CODEGEN: &[&str] = &["-C", "llvm-args=-vectorize-slp=false"];
 
 /// Builds the model's cdylib with its FMI exports for the platform and returns the library's path.
 fn build_binary(fmu: &Fmu, packaging: &Packaging, platform: Platform) -> Result<PathBuf> {
-    let output = platform
-        .cargo_rustc()
-        .current_dir(workspace_root())
-        .env("SYNCFMU_GAINS", &packaging.gains_path)
+    let mut command = platform.cargo_rustc();
+    command.current_dir(workspace_root()).env("SYNCFMU_GAINS", &packaging.gains_path);
+    match packaging.max_output_derivative_order {
+        Some(p) => command.env("SYNCFMU_MAX_OUTPUT_DERIVATIVE_ORDER", p.to_string()),
+        None => command.env_remove("SYNCFMU_MAX_OUTPUT_DERIVATIVE_ORDER"),
+    };
+    let output = command
         .args(["--release", "--lib", "--crate-type", "cdylib", "--features", "fmi-export"])
         .args(["-p", fmu.package, "--message-format", "json-render-diagnostics", "--"])
         .args(MODEL_CODEGEN)

@@ -28,10 +28,12 @@ OMS_FIXED_STEP = "{https://raw.githubusercontent.com/OpenModelica/OMSimulator/ma
 # The component each role of the master is an instance of.
 ROLES = {"law": "SwitchingLaw", "master": "UnifiedChaoticSystem", "slave": "UnifiedChaoticSystem",
          "controller": "SyncController"}
-# The master's Gauss-Seidel step (README, "The paper's scenarios"): the law's alpha to both plants and its
-# enable to the controller, both plants' states to the controller, the controller's u to the slave.
+# The master's Gauss-Seidel step (README, "The paper's scenarios"): the law's alpha to both plants and the
+# controller and its enable to the controller, both plants' states to the controller, the controller's u to
+# the slave.
 WIRING = {
-    ("law", "alpha", "master", "alpha"), ("law", "alpha", "slave", "alpha"), ("law", "enable", "controller", "enable"),
+    ("law", "alpha", "master", "alpha"), ("law", "alpha", "slave", "alpha"), ("law", "alpha", "controller", "alpha"),
+    ("law", "enable", "controller", "enable"),
     *{(plant, s, "controller", s + tag) for plant, tag in [("master", "m"), ("slave", "s")] for s in "xyz"},
     *{("controller", u, "slave", u) for u in ["u1", "u2", "u3"]},
 }

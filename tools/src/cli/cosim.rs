@@ -7,6 +7,7 @@ use clap::Args;
 use std::path::PathBuf;
 use syncfmu::cosim::case::Overrides;
 use syncfmu::cosim::continuous;
+use syncfmu::cosim::hold::Hold;
 use syncfmu::cosim::master::{self, Fmus};
 use syncfmu::cosim::scenario::{ms_label, Interface, Scenario};
 use syncfmu::cosim::step_policy::{StepPolicy, StepRule};
@@ -64,6 +65,13 @@ pub struct SimulateArgs {
     /// Stop the run once e_norm passes this (it has diverged; as the batch mode does).
     #[arg(long)]
     stop_above: Option<f64>,
+    /// How u is passed over each step (cs only): 0 held (zero-order hold); p = 1..6 the Taylor polynomial of
+    /// the controller's output derivatives of orders 1..p (fmi2GetRealOutputDerivatives to the slave's
+    /// fmi2SetRealInputDerivatives, docs/taylor-hold.md); omsimulator: as OMSimulator's --inputExtrapolation,
+    /// the controller's declared maxOutputDerivativeOrder-th derivative alone. The CSV name ends in -p<p> or
+    /// -omsimulator.
+    #[arg(long, value_name = "P|omsimulator", value_parser = Hold::parse, default_value = "0")]
+    hold_order: Hold,
     /// What replaces the scenario's values (a case of a batch).
     #[command(flatten)]
     overrides: OverrideArgs,
@@ -132,8 +140,10 @@ pub fn simulate(args: SimulateArgs) -> Result<()> {
     let trajectory = match args.interface {
         Interface::Cs => {
             let csv = stream.insert(CsvStream::default());
-            master::run_observed(&fmus, &scenario, &gain.k, &rule, args.stop_above, &mut |row| csv.push(row))?
+            let stop = args.stop_above;
+            master::run_observed(&fmus, &scenario, &gain.k, &rule, args.hold_order, stop, &mut |row| csv.push(row))?
         }
+        Interface::Me if args.hold_order != Hold::default() => anyhow::bail!("--hold-order applies to --interface cs"),
         Interface::Me if args.stop_above.is_some() => anyhow::bail!("--stop-above applies to --interface cs"),
         Interface::Me if policy != StepPolicy::Fixed => anyhow::bail!("--step-policy applies to --interface cs"),
         Interface::Me => continuous::run(&fmus, &scenario, &gain.k, h, continuous::TOLERANCES)?,
@@ -141,6 +151,7 @@ pub fn simulate(args: SimulateArgs) -> Result<()> {
     let elapsed = started.elapsed();
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let suffix = if policy == StepPolicy::Fixed { String::new() } else { format!("-{}", policy.name()) };
+    let suffix = format!("{suffix}{}", args.hold_order.suffix());
     let csv =
         args.out.join(format!("{}-{label}-{}ms{}{suffix}.csv", scenario.id, ms_label(h), args.interface.suffix()));
     let writing = std::time::Instant::now();
@@ -160,6 +171,14 @@ pub fn simulate(args: SimulateArgs) -> Result<()> {
         trajectory.rows.len() - 1,
         elapsed.as_secs_f64() * 1e3
     );
+    if args.hold_order != Hold::default() {
+        let declared = fmus.declared_order();
+        let passed = match args.hold_order {
+            Hold::Order(p) => format!("u's derivatives of orders 1..{p}"),
+            Hold::DeclaredOrderAlone => format!("u's order-{declared} derivative alone (the declared maximum)"),
+        };
+        println!("  hold {}: {passed} passed to the slave at each step", args.hold_order.name());
+    }
     let steps: Vec<f64> = trajectory.rows.windows(2).map(|w| w[1].time - w[0].time).collect();
     if let (Some(lo), Some(hi)) = (steps.iter().copied().reduce(f64::min), steps.iter().copied().reduce(f64::max)) {
         println!(

@@ -18,6 +18,10 @@ pub struct PackageArgs {
     /// is installed; each one that is not is named on stderr with what it lacks).
     #[arg(long, value_name = "LIST")]
     platforms: Option<String>,
+    /// The controller's declared maxOutputDerivativeOrder, below its jet's 6: 1 for an importer that
+    /// passes the declared order alone (OMSimulator's --inputExtrapolation, docs/taylor-hold.md).
+    #[arg(long, value_name = "P", value_parser = clap::value_parser!(u8).range(0..=fmu_controller::jet::MAX_ORDER as i64))]
+    max_output_derivative_order: Option<u8>,
 }
 
 #[derive(Args)]
@@ -31,11 +35,12 @@ pub struct DescribeArgs {
 }
 
 pub fn package(args: PackageArgs) -> Result<()> {
-    let packaging = match args.gains {
+    let mut packaging = match args.gains {
         Some(path) => models::Packaging::with_gains(&path)?,
         None => models::Packaging::default_gains()?,
     };
     let platforms = args.platforms.map(|list| Platform::parse_list(&list)).transpose().context("--platforms")?;
+    packaging.max_output_derivative_order = args.max_output_derivative_order.map(usize::from);
     for fmu in models::ALL {
         let path = match &platforms {
             Some(platforms) => syncfmu::package::package_for(fmu, &packaging, &args.out, platforms)?,

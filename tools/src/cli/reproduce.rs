@@ -10,18 +10,28 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use syncfmu::cosim::case::DIVERGED_ABOVE;
 use syncfmu::cosim::continuous;
+use syncfmu::cosim::hold::Hold;
 use syncfmu::cosim::master::{self, Fmus};
 use syncfmu::cosim::scenario::{ms_label, paper_runs, Interface, PaperRun, Scenario};
 use syncfmu::cosim::step_policy::{StepPolicy, StepRule};
+use syncfmu::cosim::survey;
 use syncfmu::design::gain_file::GainFile;
 use syncfmu::design::paper;
 use syncfmu::design::sampled_lkf::SampledCertificate;
 use syncfmu::models::{self, Packaging};
+use syncfmu::report::taylor::{HoldRow, TaylorHold};
 use syncfmu::report::{self, plots::thin, PolicyRun, Report, RunRecord, SweepPoint};
 
 /// The step policies' base step (the default gain's design step) and how far the far start puts the slave.
 const POLICY_STEP: f64 = 0.02;
 const POLICY_DISTANCE: f64 = 1000.0;
+
+/// The hold of u (docs/taylor-hold.md): S1's step grid per hold (10 to 80 ms in steps of 2.5 ms), the far
+/// starts' fixed step, radii and number per radius.
+const HOLD_GRID: (f64, f64, usize) = (10e-3, 2.5e-3, 29);
+const HOLD_STEP: f64 = 0.02;
+const HOLD_RADII: [f64; 3] = [1e2, 1e3, 1e4];
+const HOLD_STARTS: usize = 20;
 
 /// The communication steps of the sweep (s), on S1: around each gain's limit.
 const SWEEP_PAPER: [f64; 9] = [0.5e-3, 1e-3, 2e-3, 3e-3, 3.25e-3, 3.5e-3, 3.75e-3, 4e-3, 5e-3];
@@ -113,6 +123,48 @@ fn designed_gains(out: &std::path::Path) -> Result<Vec<(String, GainFile)>> {
         g.write(&out.join("gains").join(format!("{name}.json")))?;
     }
     Ok(gains)
+}
+
+/// Per hold of u: S1's step limit and the far starts at HOLD_STEP, through this run's FMUs, and OMSimulator's
+/// hold with them and with the controller packaged for it (order 1, into DIR/fmus-omsimulator/).
+fn hold_survey(out: &std::path::Path, fmus: &Fmus, s1: &Scenario, gain: &GainFile) -> Result<TaylorHold> {
+    let oms_dir = out.join("fmus-omsimulator");
+    let mut packaging = Packaging::with_gains(&out.join("gains/default.json"))?;
+    packaging.max_output_derivative_order = Some(1);
+    for fmu in models::ALL {
+        if fmu.identifier == "SyncController" {
+            syncfmu::package::package(fmu, &packaging, &oms_dir)?;
+        } else {
+            let name = format!("{}.fmu", fmu.identifier);
+            std::fs::create_dir_all(&oms_dir)?;
+            std::fs::copy(out.join("fmus").join(&name), oms_dir.join(&name))?;
+        }
+    }
+    let oms_fmus = Fmus::load(&oms_dir)?;
+    let (first, spacing, count) = HOLD_GRID;
+    let grid: Vec<f64> = (0..count).map(|i| first + spacing * i as f64).collect();
+    let mut holds: Vec<(String, &Fmus, Hold)> = (0..=fmu_controller::jet::MAX_ORDER)
+        .map(|p| (if p == 0 { "order 0 (held)".to_string() } else { format!("order {p}") }, fmus, Hold::Order(p)))
+        .collect();
+    let declared = |f: &Fmus| format!("OMSimulator's (order {} alone)", f.declared_order());
+    holds.push((format!("{}, FMUs as shipped", declared(fmus)), fmus, Hold::DeclaredOrderAlone));
+    holds.push((format!("{}, fmus-omsimulator/", declared(&oms_fmus)), &oms_fmus, Hold::DeclaredOrderAlone));
+    let mut rows = vec![];
+    for (label, fmus, hold) in holds {
+        let s1_limit = survey::step_limit(fmus, s1, gain, hold, &grid)?;
+        let far = HOLD_RADII
+            .iter()
+            .map(|&r| Ok((r, survey::far_starts(fmus, s1, gain, hold, HOLD_STEP, r, HOLD_STARTS)?)))
+            .collect::<Result<Vec<_>>>()?;
+        rows.push(HoldRow { label, s1_limit, far });
+    }
+    Ok(TaylorHold {
+        gain: "default".into(),
+        comm_step: HOLD_STEP,
+        starts: HOLD_STARTS,
+        grid: format!("{} to {} ms in steps of {} ms", ms_label(first), ms_label(grid[count - 1]), ms_label(spacing)),
+        rows,
+    })
 }
 
 pub fn reproduce(args: ReproduceArgs) -> Result<()> {
@@ -223,7 +275,7 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
             for policy in [StepPolicy::Fixed, StepPolicy::Certified, StepPolicy::Adaptive] {
                 bar.set_message(format!("step policy {} {name}", policy.name()));
                 let rule = StepRule::new(policy, POLICY_STEP, g.sampled_certificate.as_ref())?;
-                let trajectory = master::run_with(&fmus, scenario, &g.k, &rule, Some(DIVERGED_ABOVE))?;
+                let trajectory = master::run_with(&fmus, scenario, &g.k, &rule, Hold::default(), Some(DIVERGED_ABOVE))?;
                 let steps: Vec<f64> = trajectory.rows.windows(2).map(|w| w[1].time - w[0].time).collect();
                 let last = trajectory.rows.last().map_or(f64::NAN, |r| r.e_norm);
                 policies.push(PolicyRun {
@@ -241,6 +293,8 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
             }
         }
     }
+    bar.set_message("the hold of u, per order");
+    let taylor = hold_survey(out, &fmus, &s1, gain("default"))?;
     let campaign = (!args.no_campaign).then(|| {
         bar.set_message("the small Monte-Carlo campaign (Dask)");
         small_campaign(out)
@@ -258,6 +312,7 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
         sweep_scenario_id: s1.id.clone(),
         policies,
         policy_scenario: format!("{} at {} ms", s1.name, ms_label(POLICY_STEP)),
+        taylor: Some(taylor),
         command: format!("cargo syncfmu reproduce --out {}", out.display()),
         elapsed_s: started.elapsed().as_secs_f64(),
     };

@@ -12,6 +12,7 @@
 //! same code, so both engines' rows have one schema and one definition of every figure.
 
 use super::case::{diverged_above, Outcome, Overrides};
+use super::hold::Hold;
 use super::master::{self, Fmus};
 use super::scenario::Scenario;
 use super::step_policy::{StepPolicy, StepRule};
@@ -51,6 +52,10 @@ pub struct Case {
     /// How the master chooses each step (tools/src/cosim/step_policy.rs); default: the scenario's.
     #[serde(default)]
     pub step_policy: Option<StepPolicy>,
+    /// How u is passed over a step (tools/src/cosim/hold.rs): an order p (0, the default: held) or
+    /// "omsimulator".
+    #[serde(default)]
+    pub hold_order: Hold,
     /// The run stops once e_norm passes this (it has diverged); default [`diverged_above`] of its states.
     #[serde(default)]
     pub stop_above: Option<f64>,
@@ -152,6 +157,7 @@ pub struct ResolvedCase<'a> {
     pub comm_step: f64,
     /// The step rule of the case's policy at its step (the gain's h*(c) table for certified and adaptive).
     pub rule: StepRule,
+    pub hold: Hold,
     pub stop_above: f64,
     /// The certified envelope's rate at this gain and step (computed once per pair: ~2 ms each).
     pub envelope_rate: f64,
@@ -187,6 +193,12 @@ pub fn resolve(file: &CaseFile) -> Result<Vec<ResolvedCase<'_>>> {
             trajectory::envelope_rate(&gain.k, &gain.p_matrix(), gain.certificate.decay_rate, comm_step)
         });
         let stop_above = case.stop_above.unwrap_or_else(|| diverged_above(&scenario.master_ic, &scenario.slave_ic));
+        if case.recorded.is_some() && case.hold_order == Hold::DeclaredOrderAlone {
+            bail!(
+                "{what}.hold_order = \"{}\" is the Rust master's imitation of OMSimulator: a recorded run cannot have it",
+                Hold::OMSIMULATOR
+            );
+        }
         let policy = case.step_policy.unwrap_or(scenario.step_policy);
         let rule = StepRule::new(policy, comm_step, gain.sampled_certificate.as_ref()).map_err(|e| {
             anyhow!(
@@ -204,6 +216,7 @@ pub fn resolve(file: &CaseFile) -> Result<Vec<ResolvedCase<'_>>> {
             gain_name,
             gain,
             rule,
+            hold: case.hold_order,
             stop_above,
             law_overrides,
             recorded: case.recorded.as_ref(),
@@ -217,22 +230,25 @@ pub struct CaseRow<'a> {
     pub case: &'a ResolvedCase<'a>,
     pub outcome: Outcome,
     pub wall_time_s: f64,
+    /// The highest derivative order passed (the declared one for OMSimulator's hold, from the FMUs run).
+    pub hold_order: usize,
 }
 
 /// Runs one case through the master under its step policy (or reads its recorded run). `fmus`: None when
 /// every case of the batch brings its recorded run.
 pub fn run_case<'a>(fmus: Option<&Fmus>, case: &'a ResolvedCase<'a>) -> Result<CaseRow<'a>> {
     let started = std::time::Instant::now();
-    let (trajectory, wall_time_s) = match case.recorded {
-        Some(run) => (run.read(case.comm_step)?, run.wall_time_s),
+    let (trajectory, wall_time_s, declared) = match case.recorded {
+        Some(run) => (run.read(case.comm_step)?, run.wall_time_s, 0),
         None => {
             let fmus = fmus.ok_or_else(|| anyhow!("case {}: no FMUs loaded to run it", case.id))?;
-            let t = master::run_with(fmus, &case.scenario, &case.gain.k, &case.rule, Some(case.stop_above))?;
-            (t, started.elapsed().as_secs_f64())
+            let (scenario, k, rule, stop) = (&case.scenario, &case.gain.k, &case.rule, Some(case.stop_above));
+            let t = master::run_with(fmus, scenario, k, rule, case.hold, stop)?;
+            (t, started.elapsed().as_secs_f64(), fmus.declared_order())
         }
     };
     let outcome = Outcome::of(&trajectory, &case.gain, case.envelope_rate, case.scenario.switches_controller());
-    Ok(CaseRow { case, outcome, wall_time_s })
+    Ok(CaseRow { case, outcome, wall_time_s, hold_order: case.hold.order(declared) })
 }
 
 /// A case as the master runs it, every value resolved: what another master needs to run the same case
@@ -245,6 +261,7 @@ pub struct PlannedCase {
     pub gains: String,
     pub comm_step: f64,
     pub step_policy: &'static str,
+    pub hold_order: Hold,
     pub stop_above: f64,
     pub duration: f64,
     pub master_ic: [f64; 3],
@@ -261,6 +278,7 @@ impl ResolvedCase<'_> {
             gains: self.gain_name.clone(),
             comm_step: self.comm_step,
             step_policy: self.rule.policy().name(),
+            hold_order: self.hold,
             stop_above: self.stop_above,
             duration: self.scenario.duration,
             master_ic: self.scenario.master_ic,
@@ -317,6 +335,8 @@ fn columns(rows: &[CaseRow]) -> Vec<(&'static str, Values)> {
         ("comm_step", col(&|r| r.case.comm_step)),
         ("duration", col(&|r| r.case.scenario.duration)),
         ("step_policy", Text(rows.iter().map(|r| r.case.rule.policy().name().to_string()).collect())),
+        ("hold_order", Int(rows.iter().map(|r| r.hold_order as i64).collect())),
+        ("hold_alone", Flag(rows.iter().map(|r| r.case.hold == Hold::DeclaredOrderAlone).collect())),
         ("stop_above", col(&|r| r.case.stop_above)),
         ("master_x0", col(&|r| r.case.scenario.master_ic[0])),
         ("master_y0", col(&|r| r.case.scenario.master_ic[1])),

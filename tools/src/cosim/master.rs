@@ -2,15 +2,19 @@
 //! master and a slave plant and the controller, one Gauss-Seidel communication step after another, the same
 //! step as python/src/syncfmu/cosim.py:
 //!
-//! read law, master and slave outputs at t -> set the controller's inputs -> read u -> set the slave's u and
-//! both plants' alpha -> doStep every FMU from t to t + h.
+//! read law, master and slave outputs at t -> set the controller's inputs (alpha included) -> read u -> set
+//! the slave's u (and, for a Taylor hold, u's derivatives: hold.rs) and both plants' alpha -> doStep every
+//! FMU from t to t + h.
 
+use super::hold::{Hold, Passing};
+use super::instance::CsInstance;
 use super::scenario::Scenario;
 use super::step_policy::{StepPolicy, StepRule};
 use super::trajectory::{Row, Trajectory};
 use anyhow::{anyhow, bail, Context, Result};
 use fmi::fmi2::import::Fmi2Import;
-use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS, InstanceME};
+use fmi::fmi2::instance::{Common, InstanceME};
+use fmi::fmi2::{Fmi2Error, Fmi2Res};
 use fmi::traits::FmiImport;
 use std::path::Path;
 
@@ -36,6 +40,18 @@ impl Fmus {
             law: open("SwitchingLaw")?,
         })
     }
+
+    /// The controller's maxOutputDerivativeOrder, as its modelDescription.xml declares it.
+    pub fn declared_order(&self) -> usize {
+        let cs = self.controller.model_description().co_simulation.as_ref();
+        cs.and_then(|cs| cs.max_output_derivative_order).unwrap_or(0) as usize
+    }
+
+    /// The plant's canInterpolateInputs.
+    pub fn plant_interpolates(&self) -> bool {
+        let cs = self.plant.model_description().co_simulation.as_ref();
+        cs.and_then(|cs| cs.can_interpolate_inputs).unwrap_or(false)
+    }
 }
 
 /// An instance (co-simulation or model exchange) with its value references looked up by name.
@@ -48,10 +64,70 @@ pub(super) fn check<T, E: std::fmt::Debug>(what: &str, name: &str, r: std::resul
     r.map_err(|e| anyhow!("{name}: {what} failed: {e:?}"))
 }
 
-impl<'a> Unit<'a, InstanceCS> {
+impl<'a> Unit<'a, CsInstance> {
     fn new(import: &'a Fmi2Import, name: &str) -> Result<Self> {
-        let instance = import.instantiate_cs(name, false, false).map_err(|e| anyhow!("instantiating {name}: {e}"))?;
-        Ok(Unit { import, instance })
+        Ok(Unit { import, instance: CsInstance::new(import, name)? })
+    }
+}
+
+/// What setting up and initializing a unit needs of its instance, for both interfaces.
+pub(super) trait Setup {
+    fn name(&self) -> String;
+    fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Fmi2Outcome;
+    fn enter_initialization_mode(&mut self) -> Fmi2Outcome;
+    fn exit_initialization_mode(&mut self) -> Fmi2Outcome;
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Fmi2Outcome;
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Fmi2Outcome;
+    fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Fmi2Outcome;
+}
+
+type Fmi2Outcome = std::result::Result<Fmi2Res, Fmi2Error>;
+
+impl Setup for CsInstance {
+    fn name(&self) -> String {
+        CsInstance::name(self).to_string()
+    }
+    fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Fmi2Outcome {
+        CsInstance::setup_experiment(self, tolerance, start, stop)
+    }
+    fn enter_initialization_mode(&mut self) -> Fmi2Outcome {
+        CsInstance::enter_initialization_mode(self)
+    }
+    fn exit_initialization_mode(&mut self) -> Fmi2Outcome {
+        CsInstance::exit_initialization_mode(self)
+    }
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Fmi2Outcome {
+        CsInstance::set_real(self, vrs, values)
+    }
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Fmi2Outcome {
+        CsInstance::set_integer(self, vrs, values)
+    }
+    fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Fmi2Outcome {
+        CsInstance::set_boolean(self, vrs, values)
+    }
+}
+
+impl Setup for InstanceME {
+    fn name(&self) -> String {
+        fmi::traits::FmiInstance::name(self).to_string()
+    }
+    fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Fmi2Outcome {
+        Common::setup_experiment(self, tolerance, start, stop)
+    }
+    fn enter_initialization_mode(&mut self) -> Fmi2Outcome {
+        Common::enter_initialization_mode(self)
+    }
+    fn exit_initialization_mode(&mut self) -> Fmi2Outcome {
+        Common::exit_initialization_mode(self)
+    }
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Fmi2Outcome {
+        Common::set_real(self, vrs, values)
+    }
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Fmi2Outcome {
+        Common::set_integer(self, vrs, values)
+    }
+    fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Fmi2Outcome {
+        Common::set_boolean(self, vrs, values)
     }
 }
 
@@ -64,7 +140,7 @@ impl<'a> Unit<'a, InstanceME> {
 
 /// Sets up and initializes the four units of a run (law, master, slave, controller) with the scenario's
 /// start values and the gain k: the same sequence for both interfaces.
-pub(super) fn initialize<I: Common>(
+pub(super) fn initialize<I: Setup>(
     units: [&mut Unit<I>; 4],
     scenario: &Scenario,
     k: &[f64; 3],
@@ -74,7 +150,7 @@ pub(super) fn initialize<I: Common>(
     for unit in [&mut *law, &mut *master, &mut *slave, &mut *controller] {
         let who = unit.name();
         check("fmi2SetupExperiment", &who, unit.instance.setup_experiment(None, 0.0, Some(stop)))?;
-        check("fmi2EnterInitializationMode", &who, Common::enter_initialization_mode(&mut unit.instance))?;
+        check("fmi2EnterInitializationMode", &who, unit.instance.enter_initialization_mode())?;
     }
     for (name, value) in &scenario.law {
         law.set_start(name, value).with_context(|| format!("scenario {}: [law] {name}", scenario.id))?;
@@ -84,12 +160,12 @@ pub(super) fn initialize<I: Common>(
     controller.set_reals(&["k1", "k2", "k3"], k)?;
     for unit in [law, master, slave, controller] {
         let who = unit.name();
-        check("fmi2ExitInitializationMode", &who, Common::exit_initialization_mode(&mut unit.instance))?;
+        check("fmi2ExitInitializationMode", &who, unit.instance.exit_initialization_mode())?;
     }
     Ok(())
 }
 
-impl<I: Common> Unit<'_, I> {
+impl<I: Setup> Unit<'_, I> {
     pub(super) fn vr(&self, name: &str) -> Result<u32> {
         let md = self.import.model_description();
         md.model_variable_by_name(name)
@@ -100,7 +176,7 @@ impl<I: Common> Unit<'_, I> {
         names.iter().map(|n| self.vr(n)).collect()
     }
     pub(super) fn name(&self) -> String {
-        fmi::traits::FmiInstance::name(&self.instance).to_string()
+        self.instance.name()
     }
     fn set_start(&mut self, name: &str, value: &toml::Value) -> Result<()> {
         let vr = [self.vr(name)?];
@@ -141,19 +217,20 @@ pub fn run_until(
     diverged_above: Option<f64>,
 ) -> Result<Trajectory> {
     let rule = StepRule::new(StepPolicy::Fixed, h, None)?;
-    run_with(fmus, scenario, k, &rule, diverged_above)
+    run_with(fmus, scenario, k, &rule, Hold::default(), diverged_above)
 }
 
 /// As [`run_until`], each step's length chosen by `rule` (at most the scenario's step; the last one ends
-/// at the duration). With the fixed policy t_i = i h, as before.
+/// at the duration) and u passed over each step as `hold` says. With the fixed policy t_i = i h, as before.
 pub fn run_with(
     fmus: &Fmus,
     scenario: &Scenario,
     k: &[f64; 3],
     rule: &StepRule,
+    hold: Hold,
     diverged_above: Option<f64>,
 ) -> Result<Trajectory> {
-    run_observed(fmus, scenario, k, rule, diverged_above, &mut |_| {})
+    run_observed(fmus, scenario, k, rule, hold, diverged_above, &mut |_| {})
 }
 
 /// As [`run_with`], and hands each row to `on_row` as soon as it is taken (a CSV written while the run goes
@@ -163,6 +240,7 @@ pub fn run_observed(
     scenario: &Scenario,
     k: &[f64; 3],
     rule: &StepRule,
+    hold: Hold,
     diverged_above: Option<f64>,
     on_row: &mut dyn FnMut(&Row),
 ) -> Result<Trajectory> {
@@ -182,7 +260,9 @@ pub fn run_observed(
     let plant_alpha = master.vrs(&["alpha"])?;
     let c_states = controller.vrs(&["xm", "ym", "zm", "xs", "ys", "zs"])?;
     let c_enable = controller.vrs(&["enable"])?;
+    let c_alpha = controller.vrs(&["alpha"])?;
     let c_out = controller.vrs(&["u1", "u2", "u3", "e1", "e2", "e3", "e_norm"])?;
+    let mut passing = Passing::new(hold, &c_out[..3], &u_vrs, fmus.declared_order(), fmus.plant_interpolates())?;
 
     let mut rows = Vec::with_capacity(n + 1);
     let mut stopped = None;
@@ -199,6 +279,7 @@ pub fn run_observed(
         let states = [m[0], m[1], m[2], s[0], s[1], s[2]];
         check("fmi2SetReal", "controller", controller.instance.set_real(&c_states, &states))?;
         check("fmi2SetBoolean", "controller", controller.instance.set_boolean(&c_enable, &enable))?;
+        check("fmi2SetReal", "controller", controller.instance.set_real(&c_alpha, &alpha))?;
         check("fmi2GetReal", "controller", controller.instance.get_real(&c_out, &mut y))?;
         let row = Row {
             time: t,
@@ -221,6 +302,7 @@ pub fn run_observed(
             break;
         }
         check("fmi2SetReal", "slave", slave.instance.set_real(&u_vrs, &y[..3]))?;
+        passing.pass(&mut controller.instance, &mut slave.instance)?;
         check("fmi2SetReal", "master", master.instance.set_real(&plant_alpha, &alpha))?;
         check("fmi2SetReal", "slave", slave.instance.set_real(&plant_alpha, &alpha))?;
         let mut failed = None;

@@ -1,11 +1,13 @@
 //! The reproduction report: one self-contained HTML page (inline CSS and SVG) that states its verdict
 //! first ([`verdict`]), then each gain's certificate, every run, the communication-step sweep, the step
-//! policies ([`tables`]) and the figures ([`figures`], drawn by [`plots`]).
+//! policies ([`tables`]), the hold of u per order ([`taylor`]) and the figures ([`figures`], drawn by
+//! [`plots`]).
 
 pub mod figures;
 pub mod format;
 pub mod plots;
 pub mod tables;
+pub mod taylor;
 pub mod verdict;
 
 use crate::cosim::trajectory::{Row, Summary};
@@ -65,6 +67,8 @@ pub struct Report {
     /// The small Monte-Carlo campaign (its page is campaign/report.html): its summary, or why it did not
     /// run; None: not asked for.
     pub campaign: Option<std::result::Result<String, String>>,
+    /// The hold of u per order (report/taylor.rs); None: not measured.
+    pub taylor: Option<taylor::TaylorHold>,
 }
 
 fn campaign_section(campaign: &Option<std::result::Result<String, String>>) -> String {
@@ -142,12 +146,13 @@ figcaption{margin-top:.3em}.legend{display:flex;flex-wrap:wrap;gap:.2em 1.2em;ma
 ";
 
 /// The sections of the page, in order: (id, title).
-const SECTIONS: [(&str, &str); 8] = [
+const SECTIONS: [(&str, &str); 9] = [
     ("verdict", "Verdict"),
     ("gains", "The gains and their certificates"),
     ("runs", "Every run"),
     ("sweep", "The communication step"),
     ("policies", "Step policies"),
+    ("hold", "The hold of u"),
     ("campaign", "Monte-Carlo campaign"),
     ("figures", "Figures"),
     ("made", "How this page was made"),
@@ -206,6 +211,7 @@ the master's bit for bit (the error fell below the smallest difference of two do
 {runs_table}
 {sweep_h}<div class=figs>{sweep_figure}<div>{sweep_table}</div></div>
 {policies_h}{policy}
+{hold_h}{hold}
 {campaign_h}{campaign}
 {figures_h}{figs}
 {made_h}<p>Designed by LMIs (clarabel) and checked with nalgebra; every scenario co-simulated by the Rust master on
@@ -230,6 +236,8 @@ the <code>fmi</code> crate, u held over each communication step, and continuousl
         sweep_table = tables::sweep(report),
         policies_h = heading("policies"),
         policy = policy_section(report),
+        hold_h = heading("hold"),
+        hold = report.taylor.as_ref().map_or("<p>Not run.</p>".into(), taylor::section),
         campaign_h = heading("campaign"),
         campaign = campaign_section(&report.campaign),
         figures_h = heading("figures"),

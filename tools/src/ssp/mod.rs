@@ -26,11 +26,13 @@ const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
 const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
 
 /// The connections of the experiment, (from component, connector, to component, connector): the law
-/// drives alpha of both plants and the controller's enable, the controller reads both plants' states,
+/// drives alpha of both plants and of the controller (its output derivatives follow the loop at that
+/// alpha) and the controller's enable, the controller reads both plants' states,
 /// the slave takes u from the controller. The masters (syncfmu.cosim, cosim::master) step this wiring.
 pub const CONNECTIONS: &[(&str, &str, &str, &str)] = &[
     ("law", "alpha", "master", "alpha"),
     ("law", "alpha", "slave", "alpha"),
+    ("law", "alpha", "controller", "alpha"),
     ("law", "enable", "controller", "enable"),
     ("master", "x", "controller", "xm"),
     ("master", "y", "controller", "ym"),
@@ -154,7 +156,8 @@ mod tests {
             assert_eq!(a.ty, b.ty, "{from}.{out} -> {to}.{inp}");
         }
         // Every input of the slave and the controller, and alpha of the master, is driven exactly once.
-        for (element, input) in [("master", "alpha"), ("slave", "alpha"), ("slave", "u1"), ("controller", "enable")] {
+        let inputs = [("master", "alpha"), ("slave", "alpha"), ("slave", "u1"), ("controller", "enable"), ("controller", "alpha")];
+        for (element, input) in inputs {
             let n = CONNECTIONS.iter().filter(|c| c.2 == element && c.3 == input).count();
             assert_eq!(n, 1, "{element}.{input}");
         }

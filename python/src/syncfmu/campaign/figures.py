@@ -32,20 +32,22 @@ def _heatmap(ax: Any, table: pd.DataFrame, title: str) -> Any:
 
 
 def p_sync(frame: pd.DataFrame, path: pathlib.Path) -> None:
-    """One heat map per gain, step policy and law: a row per (gain, policy), a column per law."""
-    rows_of = sorted(frame.groupby(["gains", "step_policy"]).groups)
+    """One heat map per gain, step policy, hold of u and law: a row per (gain, policy, hold), a column per law."""
+    rows_of = sorted(frame.groupby(["gains", "step_policy", "hold"]).groups)
     laws = sorted(frame.law_kind.unique())
     fig, axes = plt.subplots(len(rows_of), len(laws), figsize=(4.6 * len(laws) + 1.2, 3.8 * len(rows_of)),
                              squeeze=False, layout="constrained")
     im = None
-    for (g, policy), ax_row in zip(rows_of, axes):
+    for (g, policy, hold), ax_row in zip(rows_of, axes):
         for law, ax in zip(laws, ax_row):
-            part = frame[(frame.gains == g) & (frame.step_policy == policy) & (frame.law_kind == law)]
+            part = frame[(frame.gains == g) & (frame.step_policy == policy) & (frame.hold == hold)
+                         & (frame.law_kind == law)]
             if part.empty:
                 ax.set_axis_off()
                 continue
             table = part.pivot_table(index="comm_step", columns="radius", values="synchronized", aggfunc="mean")
-            im = _heatmap(ax, table, f"gain {g}, {policy} step policy, law {law}")
+            held = "" if hold == "0" else f", hold order {hold}"
+            im = _heatmap(ax, table, f"gain {g}{held}, {policy} step policy, law {law}")
     if im is not None:
         fig.colorbar(im, ax=axes.ravel().tolist(), shrink=0.8, label="P(sync)")
     fig.savefig(path, dpi=DPI)

@@ -45,7 +45,17 @@ def rerun_args(row: dict[str, Any]) -> list[str]:
     for name, value in json.loads(row["law"]).items():
         text = str(value).lower() if isinstance(value, bool) else repr(value)
         args += ["--law", f"{name}={text}"]
+    hold = hold_of(row)
+    if hold != "0":
+        args += ["--hold-order", hold]
     return args
+
+
+def hold_of(row: dict[str, Any]) -> str:
+    """The row's hold as `simulate --hold-order` names it ("0" in a dataset written before the hold existed)."""
+    if row.get("hold_alone", False):
+        return "omsimulator"
+    return str(int(row.get("hold_order", 0)))
 
 
 def rerun_command(row: dict[str, Any]) -> str:
@@ -153,6 +163,7 @@ def write(dataset: str | os.PathLike[str], out: str | os.PathLike[str], back: st
     frame, manifest = load(dataset)
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    frame["hold"] = [hold_of(r) for r in frame.to_dict("records")]
     figures.p_sync(frame, out / "p_sync.png")
     synced = frame[frame.synchronized & frame.first_below_1e6.notna()]
     figures.sync_times(synced, out / "sync_times.png")

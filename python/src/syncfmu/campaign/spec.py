@@ -21,8 +21,13 @@ from ..step_policy import POLICIES
 
 # The built-in campaign files (small: the main job's; roa and policies: docs/campaign.md).
 EXAMPLES = pathlib.Path(__file__).resolve().parent / "examples"
-# The axes a campaign may name, in the order cells are enumerated.
-AXES = ("gains", "step_policy", "law", "comm_step", "radius")
+# The axes a campaign may name, in the order cells are enumerated (hold_order last: a campaign without it
+# keeps its cells' numbers).
+AXES = ("gains", "step_policy", "law", "comm_step", "radius", "hold_order")
+# How the master passes u over a step (tools/src/cosim/hold.rs, syncfmu.cosim): an order p (0: held; the
+# masters refuse one above the controller's maxOutputDerivativeOrder when the case runs), or "omsimulator"
+# (OMSimulator's hold, the declared order alone: the Rust master's imitation only).
+OMSIMULATOR_HOLD = "omsimulator"
 # The masters' step policies (tools/src/cosim/step_policy.rs, syncfmu.step_policy); all but fixed need the
 # gain file's h*(c) table, its "sampled_certificate" (`cargo syncfmu certify-sampled`).
 STEP_POLICIES = POLICIES
@@ -53,10 +58,12 @@ class Cell:
     law: str
     comm_step: float
     radius: float
+    hold_order: int | str = 0
 
     def label(self) -> str:
+        hold = "" if self.hold_order == 0 else f" hold_order={self.hold_order}"
         return (f"gains={self.gains} step_policy={self.step_policy} law={self.law} "
-                f"h={self.comm_step * 1e3:g}ms R={self.radius:g}")
+                f"h={self.comm_step * 1e3:g}ms R={self.radius:g}{hold}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -121,6 +128,8 @@ class Campaign:
             case["law"] = {"law": 4, "seed": seed, **self.random_law}
         elif cell.law == "constant":
             case["law"] = {"law": 0, "alpha0": float(rng.random())}
+        if cell.hold_order != 0:
+            case["hold_order"] = cell.hold_order
         if self.duration is not None:
             case["duration"] = self.duration
         if self.stop_above is not None:
@@ -133,11 +142,13 @@ class Campaign:
     def identity(self) -> dict[str, Any]:
         """What defines the campaign's cases, and the master that ran them: a dataset holds the rows of one
         identity only. (The engine is named only when it is not the Rust master, so the datasets written
-        before the fmpy engine existed keep their fingerprint.)"""
+        before the fmpy engine existed keep their fingerprint; likewise the hold axis, when it holds the
+        default alone.)"""
+        axes = {k: v for k, v in self.axes.items() if not (k == "hold_order" and v == [0])}
         identity = {"scenario": self.scenario, "scenario_data": self.scenario_data, "duration": self.duration,
                     "batch_size": self.batch_size, "stop_above": self.stop_above,
                     "initial_state": self.initial_state, "per_cell": self.per_cell, "first_seed": self.first_seed,
-                    "axes": self.axes, "random_law": self.random_law}
+                    "axes": axes, "random_law": self.random_law}
         return identity if self.engine == "rust" else {**identity, "engine": self.engine}
 
     def fingerprint(self) -> str:
@@ -183,6 +194,19 @@ def _values(where: str, spec: Any, positive: bool) -> list[float]:
     if len(set(values)) != len(values):
         raise CampaignError(f"field \"{where}\": repeated values {values}")
     return values
+
+
+def _holds(where: str, spec: Any) -> list[int | str]:
+    """The hold axis: orders 0, 1, 2, ... or "omsimulator"."""
+    if not isinstance(spec, list) or not spec:
+        raise CampaignError(f"field \"{where}\": a non-empty list of orders (0, 1, ...) or \"{OMSIMULATOR_HOLD}\"")
+    for i, v in enumerate(spec):
+        order = isinstance(v, int) and not isinstance(v, bool) and v >= 0
+        if not order and v != OMSIMULATOR_HOLD:
+            raise CampaignError(f"field \"{where}[{i}]\" = {v!r}: an order (0, 1, ...) or \"{OMSIMULATOR_HOLD}\"")
+    if len(set(spec)) != len(spec):
+        raise CampaignError(f"field \"{where}\": repeated values {spec}")
+    return list(spec)
 
 
 def _number(v: Any) -> bool:
@@ -282,6 +306,7 @@ def _parse(path: pathlib.Path, data: dict[str, Any]) -> Campaign:
         "law": _names("axes.law", given.get("law", ["scenario"]), LAW_KINDS),
         "comm_step": _values("axes.comm_step", given.get("comm_step", [scenario_data["comm_step"]]), True),
         "radius": _values("axes.radius", given.get("radius", [10.0]), True),
+        "hold_order": _holds("axes.hold_order", given.get("hold_order", [0])),
     }
     for i, g in enumerate(axes["gains"]):
         if not gain_path(g).is_file():
@@ -298,6 +323,9 @@ def _parse(path: pathlib.Path, data: dict[str, Any]) -> Campaign:
     engine = data.get("engine", "rust")
     if engine not in ENGINES:
         raise CampaignError(f"field \"engine\" = {engine!r}: one of {', '.join(ENGINES)}")
+    if engine == "fmpy" and OMSIMULATOR_HOLD in axes["hold_order"]:
+        raise CampaignError(f"field \"axes.hold_order\" = {axes['hold_order']!r}: \"{OMSIMULATOR_HOLD}\" is the Rust "
+                            "master's imitation of OMSimulator; engine = \"fmpy\" passes orders only")
 
     law = data.get("law", {})
     if not isinstance(law, dict) or set(law) - {"random"}:
