@@ -35,7 +35,8 @@ def test_fmpy_validation_finds_no_problems(controller):
 
 def test_model_structure_declares_direct_feedthrough(controller):
     deps = {u.variable.name: sorted(d.name for d in u.dependencies) for u in controller.description.outputs}
-    assert deps["u1"] == sorted(STATES + ["enable"])
+    # alpha too: u's output derivatives depend on it (docs/fmu-contracts.md §3), u itself does not.
+    assert deps["u1"] == sorted(STATES + ["enable", "alpha"])
     assert deps["e1"] == ["xm", "xs"]
     assert deps["e_norm"] == sorted(STATES)
     assert controller.description.coSimulation.providesDirectionalDerivative

@@ -7,41 +7,63 @@ code under test (docs/taylor-hold.md):
 - the plant's step with u(t) = sum_j u^(j)(t_k) (t - t_k)^j / j!, both integrators, against solve_ivp given
   the same polynomial.
 
-The Rust side runs through two small example programs (fmu-controller/examples/jet.rs,
-fmu-plant/examples/polynomial_step.rs), built by cargo here; the FMI functions that will carry the same
-numbers (fmi2GetRealOutputDerivatives, fmi2SetRealInputDerivatives) are not wired yet.
+Both through the packaged FMUs and fmpy: the controller's fmi2GetRealOutputDerivatives, the plant's
+fmi2SetRealInputDerivatives followed by fmi2DoStep. The hold in the masters, and the refusals of both calls,
+are tests/test_hold_order.py's.
 """
 
 import math
-import pathlib
 
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-import commands
+from syncfmu import Instance
 
-REPO = pathlib.Path(__file__).resolve().parent.parent
-# The highest order the controller gives and the plant integrates (fmu-controller/src/jet.rs MAX_ORDER,
-# read from the source so that the number has one home).
-ORDER = int(
-    next(
-        line.split("=")[1].strip(" ;\n")
-        for line in (REPO / "fmu-controller/src/jet.rs").read_text().splitlines()
-        if line.startswith("pub const MAX_ORDER: usize")
-    )
-)
 GAINS = {
     "default": [-8.365151356222949, -40.003831855749276, -0.27669290175274625],
     "paper": [-28.3433, -543.0217, 1.095],
 }
+STATES = ["xm", "ym", "zm", "xs", "ys", "zs"]
+U = ["u1", "u2", "u3"]
 
 
-def rust_example(package: str, name: str, lines: list[str]) -> list[list[float]]:
-    """Runs a workspace example on the given input lines; its stderr is shown when it fails."""
-    done = commands.run(["cargo", "run", "--release", "--quiet", "-p", package, "--example", name],
-                        input="\n".join(lines) + "\n", cwd=REPO)
-    return [[float(x) for x in line.split()] for line in done.stdout.splitlines()]
+def max_order(controller) -> int:
+    """The highest order the controller gives (its maxOutputDerivativeOrder: the number's one home)."""
+    return controller.description.coSimulation.maxOutputDerivativeOrder
+
+
+def fmu_derivatives(controller, k, alpha, m, s) -> np.ndarray:
+    """u^(j), j = 1..max order (row j - 1), through fmi2GetRealOutputDerivatives of a fresh instance."""
+    order = max_order(controller)
+    c = Instance(controller, "jet")
+    c.initialize({"k1": float(k[0]), "k2": float(k[1]), "k3": float(k[2])})
+    c.set(dict(zip(STATES, [*map(float, m), *map(float, s)])) | {"alpha": float(alpha)})
+    vrs = [c.vr[u] for j in range(order) for u in U]
+    orders = [j + 1 for j in range(order) for _ in U]
+    values = c.fmu.getRealOutputDerivatives(vrs, orders)
+    c.close()
+    return np.array(values).reshape(order, 3)
+
+
+def fmu_step(plant, solver, tol, substep, alpha, x0, t, h, derivatives) -> list[float]:
+    """One plant step from t to t + h with u(t_k) = derivatives[0] and its derivatives of orders 1.. set by
+    fmi2SetRealInputDerivatives."""
+    p = Instance(plant, "step")
+    p.fmu.setupExperiment(startTime=t)
+    p.fmu.enterInitializationMode()
+    p.set({"solver": solver, "rel_tol": tol, "abs_tol": tol / 10, "fixed_step": substep,
+           "x0": float(x0[0]), "y0": float(x0[1]), "z0": float(x0[2])})
+    p.fmu.exitInitializationMode()
+    p.set({"alpha": float(alpha)} | dict(zip(U, map(float, derivatives[0]))))
+    if len(derivatives) > 1:
+        vrs = [p.vr[u] for j in range(1, len(derivatives)) for u in U]
+        orders = [j for j in range(1, len(derivatives)) for _ in U]
+        p.fmu.setRealInputDerivatives(vrs, orders, [float(x) for d in derivatives[1:] for x in d])
+    p.fmu.doStep(t, h)
+    x = p.get("x", "y", "z")
+    p.close()
+    return x
 
 
 def unified(alpha, s):
@@ -71,8 +93,8 @@ def closed_loop(k, alpha):
     return field
 
 
-def cauchy_derivatives(k, alpha, m, s, radius, points=128):
-    """u^(j)(t_k), j = 0..ORDER, from u on the circle |t - t_k| = radius: the closed loop integrated out along
+def cauchy_derivatives(k, alpha, m, s, radius, order, points=128):
+    """u^(j)(t_k), j = 0..order, from u on the circle |t - t_k| = radius: the closed loop integrated out along
     the real axis to t_k + radius, then around the circle (t = t_k + r e^{i theta}, dw/dtheta = F(w) i t'),
     u's Fourier coefficients there c_j r^j (trapezoidal rule, exact up to aliasing (r / R)^points)."""
     field = closed_loop(k, alpha)
@@ -91,7 +113,7 @@ def cauchy_derivatives(k, alpha, m, s, radius, points=128):
     assert around.success, around.message
     u = np.array([law(k, w[:3], w[:3] + w[3:]) for w in around.y.T])  # (points, 3)
     coefficients = np.fft.fft(u, axis=0) / points  # c_j r^j
-    return np.array([coefficients[j].real * math.factorial(j) / radius**j for j in range(ORDER + 1)])
+    return np.array([coefficients[j].real * math.factorial(j) / radius**j for j in range(order + 1)])
 
 
 def random_cases(seed, count):
@@ -107,28 +129,26 @@ def random_cases(seed, count):
     return cases
 
 
-def test_controller_jet_against_cauchy_integral():
-    cases = random_cases(seed=19, count=16)
-    lines = [" ".join(repr(float(x)) for x in [*k, alpha, *m, *s]) for k, alpha, m, s in cases]
-    rust = rust_example("fmu-controller", "jet", lines)
-    assert len(rust) == len(cases)
+def test_controller_jet_against_cauchy_integral(controller):
+    order = max_order(controller)
+    assert order >= 1
     worst = 0.0
-    for (k, alpha, m, s), got in zip(cases, rust):
-        got = np.array(got).reshape(ORDER, 3)
+    for k, alpha, m, s in random_cases(seed=19, count=16):
+        got = fmu_derivatives(controller, k, alpha, m, s)
         # Inside the closed loop's radius of convergence (the master's: about 65 ms on the attractor; the error's
         # series is entire, but its fastest mode, which grows with |K| (about -550 /s for the paper's gain),
         # swells by exp(r |lambda|) around the circle). Two radii must agree: the reference checks itself.
         # (At 0.01 to 0.025 s for the other gains the reference's own error is below 3e-9 at order 6.)
         radius = 0.025 / (1 + np.linalg.norm(k) / 50)
-        reference = cauchy_derivatives(k, alpha, m, s, radius)
-        second = cauchy_derivatives(k, alpha, m, s, 0.8 * radius)
-        for j in range(1, ORDER + 1):
+        reference = cauchy_derivatives(k, alpha, m, s, radius, order)
+        second = cauchy_derivatives(k, alpha, m, s, 0.8 * radius, order)
+        for j in range(1, order + 1):
             scale = np.linalg.norm(reference[j])
             assert np.linalg.norm(reference[j] - second[j]) <= 5e-9 * scale, f"reference radii disagree at order {j}"
             relative = np.linalg.norm(got[j - 1] - reference[j]) / scale
             worst = max(worst, relative)
             assert relative <= 1e-8, f"u^({j}) at k={k}, alpha={alpha}, m={m}, s={s}: {got[j - 1]} vs {reference[j]}"
-    print(f"worst relative difference over orders 1..{ORDER}: {worst:.2e}")
+    print(f"worst relative difference over orders 1..{order}: {worst:.2e}")
 
 
 def polynomial_input(derivatives):
@@ -139,10 +159,10 @@ def polynomial_input(derivatives):
 
 
 @pytest.mark.parametrize("solver", ["dormand-prince", "rk4"])
-def test_plant_integrates_a_polynomial_input(solver):
+def test_plant_integrates_a_polynomial_input(plant, controller, solver):
     rng = np.random.default_rng(7)
-    lines, references, held = [], [], []
-    for order in range(ORDER + 1):
+    steps, references, held = [], [], []
+    for order in range(max_order(controller) + 1):
         for _ in range(3):
             alpha = rng.uniform(0, 1)
             x0 = rng.uniform([-20, -25, 5], [20, 25, 45])
@@ -170,11 +190,9 @@ def test_plant_integrates_a_polynomial_input(solver):
                 atol=1e-12,
             )
             held.append(hold.y[:, -1])
-            numbers = [0 if solver == "dormand-prince" else 1, 1e-12, 1e-4, alpha, *x0, t, h, order]
-            numbers += [x for d in derivatives for x in d]
-            lines.append(" ".join(repr(float(x)) for x in numbers))
-    rust = rust_example("fmu-plant", "polynomial_step", lines)
-    for i, (got, exact, hold) in enumerate(zip(rust, references, held)):
+            steps.append(fmu_step(plant, 0 if solver == "dormand-prince" else 1, 1e-12, 1e-4, alpha, x0, t, h,
+                                derivatives))
+    for i, (got, exact, hold) in enumerate(zip(steps, references, held)):
         order = i // 3
         scale = np.abs(exact).max()
         # Dormand-Prince at rel_tol 1e-12 over one 20-ms step, RK4 at 0.1-ms substeps (local error ~1e-4^5

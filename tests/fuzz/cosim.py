@@ -17,7 +17,7 @@ class CoSimulation:
                    (0.03, lambda l: self.set(l, "Boolean")), (0.12, lambda l: self.do_step(l, honest=False)),
                    (0.02, self.setup), (0.02, self.debug_logging), (0.07, self.fmu_state),
                    (0.03, self.status_query), (0.03, self.directional_derivative), (0.03, self.misc_cs),
-                   (0.01, self.reset), (0.004, self.free)]
+                   (0.04, self.time_derivatives), (0.01, self.reset), (0.004, self.free)]
         return [f for _, f in actions], [w for w, _ in actions]
 
     def lifecycle_cs(self, live):
@@ -72,6 +72,45 @@ class CoSimulation:
             if status == OK:
                 live.phase = {"fmi2Terminate": "terminated", "fmi2EnterInitializationMode": "init",
                               "fmi2ExitInitializationMode": "stepping"}[name]
+
+    def time_derivatives(self, live):
+        """fmi2SetRealInputDerivatives and fmi2GetRealOutputDerivatives with random variables, orders and values
+        (issue 19). fmi2OK for a pair the modelDescription.xml does not allow is a breach (odd): an order outside
+        1..maxOutputDerivativeOrder (input derivatives: 1.. with canInterpolateInputs), a variable that is not a
+        continuous Real input (set) or output (get), a non-finite value set; a value got with fmi2OK must be
+        finite (non-finite)."""
+        m = live.model
+        setting = self.rng.random() < 0.5
+        name = "fmi2SetRealInputDerivatives" if setting else "fmi2GetRealOutputDerivatives"
+        n = self.rng.choice([0, 1, 1, 2, 3, 6, 18])
+        pool = [v.vr for v in m.variables] + [len(m.variables), 2**32 - 1]
+        vrs = [self.rng.choice(pool) for _ in range(n)]
+        top = m.max_output_derivative_order if not setting else (6 if m.can_interpolate_inputs else 0)
+        orders = (C.c_int * max(1, n))(*[self.rng.choice([-1, 0, 1, 1, 2, top, top + 1, 2**31 - 1])
+                                         for _ in range(n)])
+        self.fill_vr(vrs)
+        values = [self.real_value() for _ in range(n)]
+        for i, x in enumerate(values):
+            self.reals[i] = x
+        target = self.reals if setting else self.out_reals
+        status = self.call(live, name, getattr(live.lib, name), live.component, self.null_or(self.vr, n), n,
+                           self.null_or(orders, n), self.null_or(target, n))
+        if status != OK:
+            return
+        causality = "input" if setting else "output"
+        for i, vr in enumerate(vrs):
+            v = m.by_vr.get(vr)
+            allowed = (v is not None and v.type == "Real" and v.causality == causality and v.variability == "continuous"
+                       and 1 <= orders[i] and (setting or orders[i] <= m.max_output_derivative_order)
+                       and (not setting or m.can_interpolate_inputs))
+            if not allowed:
+                what = v.name if v else f"value reference {vr}"
+                self.finding("odd", f"{name} returned fmi2OK for {what}, order {orders[i]}")
+            elif setting and not math.isfinite(values[i]):
+                self.finding("odd", f"{name} returned fmi2OK for {v.name}, order {orders[i]} = {values[i]!r}")
+            elif not setting and not math.isfinite(self.out_reals[i]):
+                self.finding("non-finite", f"{name} returned fmi2OK with {v.name}, order {orders[i]} = "
+                                           f"{self.out_reals[i]!r}")
 
     def read_own_cs(self, live):
         """After a restored state: its time, and a step from it."""

@@ -39,6 +39,9 @@ class Model:
     states: list[Variable] = field(default_factory=list)
     derivatives: list[Variable] = field(default_factory=list)
     event_indicators: int = 0
+    # CoSimulation's capability flags for input and output derivatives (issue 19).
+    can_interpolate_inputs: bool = False
+    max_output_derivative_order: int = 0
     by_type: dict = field(default_factory=dict)
     by_vr: dict = field(default_factory=dict)
 
@@ -64,7 +67,9 @@ def load_model(directory: Path) -> Model:
     order = [int(u.get("index")) for u in root.find("ModelStructure").find("Derivatives") or []]
     return Model(identifier, root.get("guid"), directory / "binaries" / "linux64" / f"{identifier}.so", variables,
                  states=[variables[derivative_of[i] - 1] for i in order], derivatives=[variables[i - 1] for i in order],
-                 event_indicators=int(root.get("numberOfEventIndicators", "0")))
+                 event_indicators=int(root.get("numberOfEventIndicators", "0")),
+                 can_interpolate_inputs=root.find("CoSimulation").get("canInterpolateInputs") == "true",
+                 max_output_derivative_order=int(root.find("CoSimulation").get("maxOutputDerivativeOrder", "0")))
 
 
 def extract(fmus: Path, into: Path) -> Path:

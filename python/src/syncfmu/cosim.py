@@ -1,8 +1,9 @@
 """A co-simulation master on fmpy: the switching law, a master and a slave plant, and the controller,
 one Gauss-Seidel communication step after another (docs/fmu-contracts.md §4):
 
-    read law, master and slave outputs at t -> set controller inputs -> read u -> set the slave's u and
-    both plants' alpha -> doStep every FMU from t to t + h.
+    read law, master and slave outputs at t -> set controller inputs (alpha included) -> read u -> set the
+    slave's u (and, for a Taylor hold, u's derivatives: `hold_order`) and both plants' alpha -> doStep every
+    FMU from t to t + h.
 
 Scenarios are the TOML files of tests/scenarios/ (syncfmu.scenarios) or SSP archives (syncfmu.ssp); the
 result is a numpy structured array with one row per communication point, the fields FIELDS (the u of row k
@@ -33,6 +34,38 @@ RESULT = np.dtype([(f, np.float64) for f in FIELDS])
 
 Gains = str | Sequence[float] | None
 FMUs = dict[str, Extracted] | None
+# How u is passed over a step: an order p (0: held), or "omsimulator" (_Derivatives).
+Hold = int | str
+OMSIMULATOR_HOLD = "omsimulator"
+
+
+class _Derivatives:
+    """The controller's output derivatives of u to the slave's input derivatives, as the Rust master passes
+    them (tools/src/cosim/hold.rs): orders 1..p in one call each way (hold_order = p), or OMSimulator's way
+    (hold_order = "omsimulator": the controller's declared maxOutputDerivativeOrder-th derivative of each u
+    alone, one get and one set per variable). Order 0: no call at all, u held."""
+
+    def __init__(self, controller: Instance, slave: Instance, hold_order: Hold):
+        declared = int(controller.unzipped.description.coSimulation.maxOutputDerivativeOrder or 0)
+        if hold_order == OMSIMULATOR_HOLD:
+            orders, alone = ([declared] if declared > 0 else []), True
+        elif isinstance(hold_order, int) and not isinstance(hold_order, bool) and hold_order >= 0:
+            orders, alone = list(range(1, hold_order + 1)), False
+        else:
+            raise ValueError(f"hold_order = {hold_order!r}: an order (0, 1, ...) or {OMSIMULATOR_HOLD!r}")
+        if orders and orders[-1] > declared:
+            raise ValueError(f"hold order {orders[-1]}: the controller declares maxOutputDerivativeOrder = "
+                             f"{declared}")
+        pairs = [(controller.vr[u], slave.vr[u], j) for j in orders for u in ("u1", "u2", "u3")]
+        calls = [pairs[i:i + 1] for i in range(len(pairs))] if alone else [pairs] if pairs else []
+        self.controller, self.slave = controller.fmu, slave.fmu
+        self.ports = [((c_uint * len(c))(*[a for a, _, _ in c]), (c_uint * len(c))(*[b for _, b, _ in c]),
+                       (c_int * len(c))(*[j for _, _, j in c]), (c_double * len(c))(), len(c)) for c in calls]
+
+    def passing(self) -> None:
+        for source, target, order, values, n in self.ports:
+            self.controller.fmi2GetRealOutputDerivatives(self.controller.component, source, n, order, values)
+            self.slave.fmi2SetRealInputDerivatives(self.slave.component, target, n, order, values)
 
 
 class _Port:
@@ -58,9 +91,10 @@ def _set_real(p: _Port, values: Sequence[float] | np.ndarray) -> None:
 
 def _loop_ports(law: Instance, master: Instance, slave: Instance, controller: Instance) -> tuple[_Port, ...]:
     """The variables the closed loop passes between the four FMUs, the same for both interfaces: the law's
-    alpha and enable, the controller's inputs and outputs, the slave's u and both plants' alpha."""
+    alpha and enable, the controller's inputs (both plants' states and alpha) and outputs, the slave's u and
+    both plants' alpha."""
     return (_Port(law, ["alpha"], c_double), _Port(law, ["enable"], c_int),
-            _Port(controller, ["xm", "ym", "zm", "xs", "ys", "zs"], c_double),
+            _Port(controller, ["xm", "ym", "zm", "xs", "ys", "zs", "alpha"], c_double),
             _Port(controller, ["enable"], c_int),
             _Port(controller, ["u1", "u2", "u3", "e1", "e2", "e3", "e_norm"], c_double),
             _Port(slave, ["u1", "u2", "u3"], c_double), _Port(master, ["alpha"], c_double),
@@ -108,7 +142,7 @@ def _gain(gains: Gains, scenario: Scenario) -> tuple[list[float], dict[str, Any]
 
 def run(fmus: FMUs, scenario: Scenario | str, gains: Gains = None, comm_step: float | None = None,
         duration: float | None = None, interface: str = "cs", step_policy: str | None = None,
-        stop_above: float | None = None, stopped: dict[str, Any] | None = None, *,
+        stop_above: float | None = None, stopped: dict[str, Any] | None = None, *, hold_order: Hold = 0,
         rtol: float = 1e-12, atol: float = 1e-12) -> np.ndarray:
     """Co-simulates a scenario; returns one row per communication point, a numpy structured array of dtype
     RESULT (the columns FIELDS; times in s).
@@ -125,6 +159,12 @@ def run(fmus: FMUs, scenario: Scenario | str, gains: Gains = None, comm_step: fl
     scenario's, else fixed. `stop_above`: the run stops once e_norm passes it (or is NaN), where the Rust
     master's `--stop-above` stops it; then, and when a step fails, `stopped` (if given) gets why:
     {"diverged": (t, e_norm)} or {"failed": (instance name, t, the fmpy FMICallException)}.
+
+    `hold_order` (co-simulation): 0, the default, holds u over each step; p > 0 passes u's time derivatives
+    of orders 1..p at each point from the controller (fmi2GetRealOutputDerivatives) to the slave
+    (fmi2SetRealInputDerivatives), which integrates u's Taylor polynomial over the step (docs/taylor-hold.md);
+    "omsimulator" passes the controller's declared maxOutputDerivativeOrder-th derivative alone, as
+    OMSimulator's --inputExtrapolation does.
 
     Raises ScenarioError or GainError naming the file and the field, ValueError for a bad step policy."""
     if isinstance(scenario, str):
@@ -148,6 +188,7 @@ def run(fmus: FMUs, scenario: Scenario | str, gains: Gains = None, comm_step: fl
      slave_alpha) = _loop_ports(law, master, slave, controller)
     master_out = _Port(master, ["x", "y", "z"], c_double)
     slave_out = _Port(slave, ["x", "y", "z"], c_double)
+    derivatives = _Derivatives(controller, slave, hold_order)
 
     rows: list[tuple[float, ...]] = []
     i, t = 0, 0.0
@@ -159,7 +200,7 @@ def run(fmus: FMUs, scenario: Scenario | str, gains: Gains = None, comm_step: fl
         enable = law_enable.values[0]
         m = list(_get_real(master_out))
         s = list(_get_real(slave_out))
-        _set_real(controller_states, m + s)
+        _set_real(controller_states, m + s + [alpha])
         controller_enable.values[0] = enable
         controller.fmu.fmi2SetBoolean(controller.fmu.component, controller_enable.vr, 1, controller_enable.values)
         y = list(_get_real(controller_out))
@@ -172,8 +213,9 @@ def run(fmus: FMUs, scenario: Scenario | str, gains: Gains = None, comm_step: fl
             if stopped is not None:
                 stopped["diverged"] = (t, y[6])
             break
-        # The slave's u over [t, t + step): held at its value at t (zero-order hold).
+        # The slave's u over [t, t + step): held at its value at t (zero-order hold), or its Taylor polynomial.
         _set_real(slave_u, y[:3])
+        derivatives.passing()
         _set_real(master_alpha, [alpha])
         _set_real(slave_alpha, [alpha])
         try:
@@ -240,7 +282,7 @@ def run_continuous(fmus: FMUs, scenario: Scenario, gains: Gains = None, output_s
             plant.fmu.fmi2SetContinuousStates(plant.fmu.component, x[plant], 3)
         _set_real(master_alpha, [alpha])
         _set_real(slave_alpha, [alpha])
-        _set_real(controller_states, y)
+        _set_real(controller_states, [*y, alpha])
         out = list(_get_real(controller_out))
         _set_real(slave_u, out[:3])
         for plant in (master, slave):

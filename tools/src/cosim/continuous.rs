@@ -1,7 +1,7 @@
 //! The continuous master in Rust (docs/model-exchange.md §5), the twin of `run(..., interface="me")` in
 //! python/src/syncfmu/cosim.py: the four FMUs as model exchange, one ODE for [xm, ym, zm, xs, ys, zs] whose right-hand
-//! side goes through the FMUs (set time and states, read alpha, set the controller's inputs, read u, set the
-//! slave's u and both plants' alpha, read both plants' derivatives), integrated by the error-controlled
+//! side goes through the FMUs (set time and states, read alpha, set the controller's inputs and alpha, read u,
+//! set the slave's u and both plants' alpha, read both plants' derivatives), integrated by the error-controlled
 //! Dormand-Prince 5(4) of fmu-plant from one output point or time event of the law to the next. u is never
 //! held. At each time event every FMU goes through event mode, where alpha and enable take their new values.
 
@@ -56,7 +56,8 @@ impl<'a> Loop<'a> {
         check("fmi2SetContinuousStates", "slave", self.slave.instance.set_continuous_states(&y[3..]))?;
         check("fmi2SetReal", "master", self.master.instance.set_real(&self.plant_alpha, &alpha))?;
         check("fmi2SetReal", "slave", self.slave.instance.set_real(&self.plant_alpha, &alpha))?;
-        check("fmi2SetReal", "controller", self.controller.instance.set_real(&self.c_states, y))?;
+        let inputs = [y[0], y[1], y[2], y[3], y[4], y[5], alpha[0]];
+        check("fmi2SetReal", "controller", self.controller.instance.set_real(&self.c_states, &inputs))?;
         let mut out = [0.0; 7];
         check("fmi2GetReal", "controller", self.controller.instance.get_real(&self.c_out, &mut out))?;
         check("fmi2SetReal", "slave", self.slave.instance.set_real(&self.u, &out[..3]))?;
@@ -111,7 +112,8 @@ pub fn run(fmus: &Fmus, scenario: &Scenario, k: &[f64; 3], h: f64, tol: Toleranc
         enable: law.vrs(&["enable"])?,
         plant_alpha: master.vrs(&["alpha"])?,
         u: slave.vrs(&["u1", "u2", "u3"])?,
-        c_states: controller.vrs(&["xm", "ym", "zm", "xs", "ys", "zs"])?,
+        // The states and alpha (u does not depend on alpha; its output derivatives, unused here, do).
+        c_states: controller.vrs(&["xm", "ym", "zm", "xs", "ys", "zs", "alpha"])?,
         c_enable: controller.vrs(&["enable"])?,
         c_out: controller.vrs(&["u1", "u2", "u3", "e1", "e2", "e3", "e_norm"])?,
         law,

@@ -156,7 +156,13 @@ mod tests {
             assert_eq!(a.ty, b.ty, "{from}.{out} -> {to}.{inp}");
         }
         // Every input of the slave and the controller, and alpha of the master, is driven exactly once.
-        let inputs = [("master", "alpha"), ("slave", "alpha"), ("slave", "u1"), ("controller", "enable"), ("controller", "alpha")];
+        let inputs = [
+            ("master", "alpha"),
+            ("slave", "alpha"),
+            ("slave", "u1"),
+            ("controller", "enable"),
+            ("controller", "alpha"),
+        ];
         for (element, input) in inputs {
             let n = CONNECTIONS.iter().filter(|c| c.2 == element && c.3 == input).count();
             assert_eq!(n, 1, "{element}.{input}");

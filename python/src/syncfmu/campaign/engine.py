@@ -163,7 +163,8 @@ def _run_in_fmpy(cases: list[dict[str, Any]], syncfmu: str, folder: pathlib.Path
         stopped: dict[str, Any] = {}
         started = time.perf_counter()
         points = cosim.run(fmus, scenario, plan["gains"], plan["comm_step"], plan["duration"],
-                           step_policy=plan["step_policy"], stop_above=plan["stop_above"], stopped=stopped)
+                           step_policy=plan["step_policy"], stop_above=plan["stop_above"], stopped=stopped,
+                           hold_order=plan["hold_order"])
         wall = time.perf_counter() - started
         path = tmp / f"case{plan['id']}.f64"
         np.ascontiguousarray(points).view(np.float64).astype("<f8").tofile(path)
