@@ -112,9 +112,11 @@ fn certify_sampled_with_a_hold_order_writes_its_table_and_refuses_orders_above_t
     std::fs::copy(syncfmu::models::workspace_root().join("tools/gains/default.json"), &path).unwrap();
     run_syncfmu(0, &["certify-sampled", "--hold-order", "4", path.to_str().unwrap()]);
     let file: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
-    let table = &file["taylor_certificates"][0];
-    assert_eq!(table["hold_order"], 4);
-    assert_eq!(table["levels"].as_array().unwrap().len(), 11);
+    // One table per order: the shipped file's order-4 table replaced, not a second one added.
+    let tables: Vec<&serde_json::Value> =
+        file["taylor_certificates"].as_array().unwrap().iter().filter(|t| t["hold_order"] == 4).collect();
+    assert_eq!(tables.len(), 1);
+    assert_eq!(tables[0]["levels"].as_array().unwrap().len(), 11);
     // The zero-order hold's table is left as it was.
     assert!(file["sampled_certificate"]["levels"].is_array());
     let most = fmu_controller::jet::MAX_ORDER.to_string();
