@@ -16,5 +16,6 @@
     <ScalarVariable name="e2" valueReference="14"/>
     <ScalarVariable name="e3" valueReference="15"/>
     <ScalarVariable name="e_norm" valueReference="16"/>
+    <ScalarVariable name="alpha" valueReference="17"/>
   </ModelVariables>
 </fmiModelDescription>
