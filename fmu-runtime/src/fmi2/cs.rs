@@ -5,7 +5,7 @@ use super::call::Call;
 use super::common::with_instance;
 use super::types::*;
 use crate::core::{error, Notice};
-use crate::ffi::args::{null, out, slice, slice_mut};
+use crate::ffi::args::{out, slice, slice_mut};
 use crate::model::Model;
 use std::ffi::c_int;
 
@@ -24,9 +24,9 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::SetRealInputDerivatives, |inst| {
-            let vrs = slice(vr, n).ok_or_else(|| null("vr[]"))?;
-            let orders = slice(order, n).ok_or_else(|| null("order[]"))?;
-            let values = slice(value, n).ok_or_else(|| null("value[]"))?;
+            let vrs = slice(vr, n, "vr[]")?;
+            let orders = slice(order, n, "order[]")?;
+            let values = slice(value, n, "value[]")?;
             inst.set_input_derivatives(vrs, orders, values)
         })
     }
@@ -47,9 +47,9 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::GetRealOutputDerivatives, |inst| {
-            let vrs = slice(vr, n).ok_or_else(|| null("vr[]"))?;
-            let orders = slice(order, n).ok_or_else(|| null("order[]"))?;
-            let out = slice_mut(value, n).ok_or_else(|| null("value[]"))?;
+            let vrs = slice(vr, n, "vr[]")?;
+            let orders = slice(order, n, "order[]")?;
+            let out = slice_mut(value, n, "value[]")?;
             inst.get_output_derivatives(vrs, orders, out)
         })
     }

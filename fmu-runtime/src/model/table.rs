@@ -7,7 +7,9 @@ use super::variable::Variable;
 
 /// A model's set of variables: an enum whose discriminants are the value references. Implemented by
 /// the [`variables!`](crate::variables) macro, which keeps enum, order and declarations in one list.
-pub trait VariableSet: Copy + Eq + std::fmt::Debug + 'static {
+/// Send + Sync: an FMU state holds variables (the input derivatives' keys) and may be shared by instances on
+/// several threads (ffi/handles.rs).
+pub trait VariableSet: Copy + Eq + std::fmt::Debug + Send + Sync + 'static {
     /// Every variable, in value-reference order (`ALL[i].vr() == i`).
     const ALL: &'static [Self];
     fn vr(self) -> u32;
