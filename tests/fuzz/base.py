@@ -276,6 +276,7 @@ class Base:
     def free(self, live: Live):
         self.call(live, "fmi2FreeInstance", live.lib.fmi2FreeInstance, live.component)
         self.live.remove(live)
+        self.forget_states_of(live)
 
     def reset(self, live: Live):
         if self.call(live, "fmi2Reset", live.lib.fmi2Reset, live.component) == OK:

@@ -15,10 +15,12 @@ from .fmus import OK
 @dataclass
 class Handle:
     """What the fuzzer knows of an FMU state it holds: the interface whose instances can be in its state
-    (None: either), its phase and time."""
+    (None: either), its phase and time, and the instance that made it (fmi2FreeInstance frees its states:
+    docs/reliability.md, "The C boundary")."""
     interface: str | None
     phase: str
     time: float
+    owner: object = None
 
 
 def interface_of(phase: str, interface: str | None) -> str | None:
@@ -34,8 +36,17 @@ class FmuStates:
         live.phase, live.time = rules.STATE_CODES.get(code, "unknown"), t
 
     def hold(self, live, pointer: int, handle: Handle):
+        handle.owner = live
         self.states[live.model.identifier].append(pointer)
         self.handles[pointer] = handle
+
+    def forget_states_of(self, live):
+        """The states `live` made, freed with it: no longer the fuzzer's to restore or free."""
+        gone = {p for p, h in self.handles.items() if h.owner is live}
+        for p in gone:
+            del self.handles[p]
+        mine = self.states[live.model.identifier]
+        mine[:] = [p for p in mine if p not in gone]
 
     def fmu_state(self, live):
         """FMU states: taken, restored (an own one of this interface must restore), freed, serialized (and
