@@ -1,4 +1,5 @@
-"""Serialized FMU states: their layout (format version 1, README "FMU states"), the ways the fuzzer damages
+"""Serialized FMU states: their layout (format version 2, README "FMU states": version 1 and the input
+derivatives set for the next step), the ways the fuzzer damages
 them, the rules a blob the FMU accepts must keep (restated from the standard, the modelDescription.xml and
 the README), and the corrupted-state campaign."""
 
@@ -17,7 +18,21 @@ def layout(blob: bytes) -> dict:
     """Offsets of the serialized FMU state's fields."""
     guid = struct.unpack_from("<I", blob, 12)[0]
     flags = 16 + guid
-    return {"flags": flags, "times": flags + 3, "count": flags + 27, "values": flags + 31}
+    at = {"flags": flags, "times": flags + 3, "count": flags + 27, "values": flags + 31}
+    # The input derivatives (issue 19) follow the values, their count first.
+    n = struct.unpack_from("<I", blob, at["count"])[0] if len(blob) >= at["values"] else 0
+    at["derivative_count"] = at["values"] + 8 * n
+    at["derivatives"] = at["derivative_count"] + 4
+    return at
+
+
+def fields(blob: bytes) -> list[int]:
+    """The offsets of the blob's f64 fields: the times, the values and the input derivatives."""
+    at = layout(blob)
+    n = struct.unpack_from("<I", blob, at["count"])[0]
+    d = struct.unpack_from("<I", blob, at["derivative_count"])[0]
+    return ([at["times"] + 8 * i for i in range(3)] + [at["values"] + 8 * i for i in range(n)]
+            + [at["derivatives"] + 8 * i for i in range(d)])
 
 
 def state_and_time(blob: bytes) -> tuple[int, float]:
@@ -60,15 +75,15 @@ def craft(rng: random.Random, blob: bytes) -> bytes:
     """The blob with one to three fields rewritten (not yet resealed)."""
     b = bytearray(blob)
     at = layout(blob)
-    n = (len(blob) - 4 - at["values"]) // 8
+    others = fields(blob)[3:]
     for _ in range(rng.randint(1, 3)):
         which = rng.random()
         if which < 0.2:
             b[at["flags"] + rng.randrange(3)] = rng.choice([0, 1, 2, 4, 8, 9, 16, 32, 64, 255, rng.randrange(256)])
         elif which < 0.45:
             struct.pack_into("<d", b, at["times"] + 8 * rng.randrange(3), rng.choice(NASTY + [1e15, 10.0, 11.0]))
-        elif n > 0:
-            struct.pack_into("<d", b, at["values"] + 8 * rng.randrange(n), rng.choice(NASTY))
+        elif others:
+            struct.pack_into("<d", b, rng.choice(others), rng.choice(NASTY))
     return bytes(b)
 
 
@@ -100,11 +115,21 @@ def blob_error(model: Model, blob: bytes) -> str | None:
         return f"time {time_} past stop {stop} after a step"
     if state in (1, 2) and time_ != start:
         return f"time {time_} != start {start} before initialization"
+    n, = struct.unpack_from("<I", blob, at["count"])
+    if n != len(model.variables):
+        return f"{n} values for {len(model.variables)} variables"
     values = struct.unpack_from(f"<{len(model.variables)}d", blob, at["values"])
     for v in model.variables:
         why = value_error(v, values[v.vr])
         if why:
             return f"{v.name} = {values[v.vr]!r}: {why}"
+    d, = struct.unpack_from("<I", blob, at["derivative_count"])
+    if at["derivatives"] + 8 * d + 4 != len(blob):
+        return f"{d} input derivatives in a blob of {len(blob)} bytes"
+    # As fmi2SetRealInputDerivatives takes them: finite numbers.
+    derivatives = struct.unpack_from(f"<{d}d", blob, at["derivatives"])
+    if not all(map(math.isfinite, derivatives)):
+        return f"input derivatives {derivatives}: not all finite"
     return None
 
 
@@ -184,8 +209,7 @@ def variants(rng: random.Random, model: Model, blob: bytes, random_crafts: int) 
     out = [blob[:k] for k in range(len(blob))]
     out += [flip(blob, bit) for bit in range(8 * len(blob))]
     at = layout(blob)
-    fields = [at["times"] + 8 * i for i in range(3)] + [at["values"] + 8 * i for i in range(len(model.variables))]
-    for offset in fields:
+    for offset in fields(blob):
         for x in NASTY:
             b = bytearray(blob)
             struct.pack_into("<d", b, offset, x)
