@@ -287,6 +287,9 @@ def test_the_runtimes_own_tests_pass_on_windows(masters):
     # states, and a panic turned into fmi2Fatal with the host alive, its text at the logger and nothing on
     # stderr) compiled for x86_64-pc-windows-gnu and run under Wine: the panic's unwinding is Windows' (SEH).
     _, env = masters
+    # Wine's own errors on stderr here (the other tests compare outputs and keep them off): once, under
+    # load, this binary printed nothing and exited 1, with nothing to say why.
+    env = dict(env, WINEDEBUG="err+all")
     done = wine.run([str(REPO / "tools" / "scripts" / "win64-cargo"), "test", "--release", "-p", "fmu-runtime"],
                     env=env, text=True, timeout=1800)
     results = re.findall(r"test result: ok\. (\d+) passed; (\d+) failed", done.stdout)
