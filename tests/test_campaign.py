@@ -20,6 +20,7 @@ import json
 import math
 import os
 import pathlib
+import shutil
 import signal
 import socket
 import subprocess
@@ -221,6 +222,19 @@ def test_the_report_shows_p_sync_and_the_worst_cases_with_their_rerun_command(ti
     first = failed.groupby(["gains", "step_policy", "law_kind"]).head(1)
     for row in first.to_dict("records"):
         assert html.escape(report.rerun_command(row)) in text, row["id"]
+
+
+def test_the_report_command_writes_beside_the_dataset_which_stays_readable(tiny, tmp_path):
+    # `syncfmu-campaign report DATASET` without --out: the page goes to DATASET-report, and the dataset
+    # still reads as one with pandas (a report folder inside it made read_parquet fail).
+    _, dataset, _ = tiny
+    copy = tmp_path / "dataset"
+    shutil.copytree(dataset, copy)
+    rows = len(pd.read_parquet(copy))
+    script = pathlib.Path(sys.executable).parent / "syncfmu-campaign"
+    done = commands.run([script, "report", copy], cwd=tmp_path)
+    assert (tmp_path / "dataset-report" / "report.html").is_file(), done.stdout
+    assert len(pd.read_parquet(copy)) == rows
 
 
 def test_a_finished_campaign_runs_nothing_again(tiny):

@@ -35,7 +35,7 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     p = commands.add_parser("report", help="write an HTML report (and PNGs) of a dataset")
     p.add_argument("dataset", type=pathlib.Path)
-    p.add_argument("--out", type=pathlib.Path, help="the report's folder (default: DATASET/report)")
+    p.add_argument("--out", type=pathlib.Path, help="the report's folder (default: DATASET-report, beside the dataset)")
     q = commands.add_parser("reproduce", help="run the small built-in campaign and report it")
     q.add_argument("--out", type=pathlib.Path, default=pathlib.Path("out/campaign"),
                    help="folder of its dataset and report (default: out/campaign)")
@@ -58,7 +58,10 @@ def main(argv: list[str] | None = None) -> int:
                   f"{counts['already_done']} already done, {counts['ran']} run now)")
         elif args.command == "report":
             from . import report
-            page = report.write(args.dataset, args.out or args.dataset / "report")
+            # Beside the dataset, not in it: a folder of PNGs and HTML inside would make the dataset unreadable
+            # as one (pandas.read_parquet(DATASET) fails on the files that are not Parquet).
+            default = args.dataset.with_name(args.dataset.name + "-report")
+            page = report.write(args.dataset, args.out or default)
             print(f"wrote {page}")
         else:
             from . import report
