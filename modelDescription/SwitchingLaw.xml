@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SwitchingLaw" guid="{ec3608ae-4160-5ffb-912a-cad4b2da77e5}" description="Switching laws of the unified system's alpha and of the controller's enable (Pan, Das &amp; Routh, §4)" version="0.1.0" generationTool="syncfmu fmu-runtime 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SwitchingLaw" guid="{17433a9d-ad35-56f7-9fbf-5c138769f015}" description="Switching laws of the unified system's alpha and of the controller's enable (Pan, Das &amp; Routh, §4)" version="0.1.0" generationTool="syncfmu fmu-runtime 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="SwitchingLaw" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="SwitchingLaw" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -11,10 +11,10 @@
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings: the computation goes on, something is not quite right"/>
-    <Category name="logStatusDiscard" description="A step that could not be completed (fmi2Discard)"/>
-    <Category name="logStatusError" description="Rejected calls and values (fmi2Error)"/>
-    <Category name="logStatusFatal" description="Unrecoverable failures (fmi2Fatal)"/>
-    <Category name="logInfo" description="Settings the FMU adopts from the importer, e.g. a tolerance from fmi2SetupExperiment"/>
+    <Category name="logStatusDiscard" description="A step that could not be completed (status Discard)"/>
+    <Category name="logStatusError" description="Rejected calls and values (status Error)"/>
+    <Category name="logStatusFatal" description="Unrecoverable failures (status Fatal)"/>
+    <Category name="logInfo" description="Settings the FMU adopts from the importer, e.g. the tolerance of the experiment"/>
     <Category name="logAll" description="Everything else: the calls and their arguments, for debugging"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="30" stepSize="0.001"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SyncController" guid="{fcae8cc7-3953-5a65-abb8-c946ce9c3000}" description="Nonlinear state-feedback synchronization of two unified chaotic systems (Pan, Das &amp; Routh)" version="0.1.0" generationTool="syncfmu fmu-runtime 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SyncController" guid="{cac6f3f3-86b8-5c55-b707-fe6738ac0645}" description="Nonlinear state-feedback synchronization of two unified chaotic systems (Pan, Das &amp; Routh)" version="0.1.0" generationTool="syncfmu fmu-runtime 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="SyncController" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="SyncController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="6" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -7,10 +7,10 @@
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings: the computation goes on, something is not quite right"/>
-    <Category name="logStatusDiscard" description="A step that could not be completed (fmi2Discard)"/>
-    <Category name="logStatusError" description="Rejected calls and values (fmi2Error)"/>
-    <Category name="logStatusFatal" description="Unrecoverable failures (fmi2Fatal)"/>
-    <Category name="logInfo" description="Settings the FMU adopts from the importer, e.g. a tolerance from fmi2SetupExperiment"/>
+    <Category name="logStatusDiscard" description="A step that could not be completed (status Discard)"/>
+    <Category name="logStatusError" description="Rejected calls and values (status Error)"/>
+    <Category name="logStatusFatal" description="Unrecoverable failures (status Fatal)"/>
+    <Category name="logInfo" description="Settings the FMU adopts from the importer, e.g. the tolerance of the experiment"/>
     <Category name="logAll" description="Everything else: the calls and their arguments, for debugging"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="30" stepSize="0.001"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="UnifiedChaoticSystem" guid="{cbabe73f-646d-5054-b9d4-4093f25f88f6}" description="Unified chaotic system (Lorenz / Lü / Chen family) with additive control inputs" version="0.1.0" generationTool="syncfmu fmu-runtime 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="UnifiedChaoticSystem" guid="{5546c52e-e284-5f15-a3cd-e4f88af276e1}" description="Unified chaotic system (Lorenz / Lü / Chen family) with additive control inputs" version="0.1.0" generationTool="syncfmu fmu-runtime 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="UnifiedChaoticSystem" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="UnifiedChaoticSystem" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -10,10 +10,10 @@
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings: the computation goes on, something is not quite right"/>
-    <Category name="logStatusDiscard" description="A step that could not be completed (fmi2Discard)"/>
-    <Category name="logStatusError" description="Rejected calls and values (fmi2Error)"/>
-    <Category name="logStatusFatal" description="Unrecoverable failures (fmi2Fatal)"/>
-    <Category name="logInfo" description="Settings the FMU adopts from the importer, e.g. a tolerance from fmi2SetupExperiment"/>
+    <Category name="logStatusDiscard" description="A step that could not be completed (status Discard)"/>
+    <Category name="logStatusError" description="Rejected calls and values (status Error)"/>
+    <Category name="logStatusFatal" description="Unrecoverable failures (status Fatal)"/>
+    <Category name="logInfo" description="Settings the FMU adopts from the importer, e.g. the tolerance of the experiment"/>
     <Category name="logAll" description="Everything else: the calls and their arguments, for debugging"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="30" stepSize="0.001"/>

@@ -159,3 +159,5 @@ impl Model for SyncController {
 
 #[cfg(feature = "fmi-export")]
 fmu_runtime::export_fmi2!(crate::SyncController);
+#[cfg(feature = "fmi-export")]
+fmu_runtime::export_fmi3!(crate::SyncController);

@@ -171,3 +171,5 @@ impl Model for UnifiedChaoticSystem {
 
 #[cfg(feature = "fmi-export")]
 fmu_runtime::export_fmi2!(crate::UnifiedChaoticSystem);
+#[cfg(feature = "fmi-export")]
+fmu_runtime::export_fmi3!(crate::UnifiedChaoticSystem);

@@ -247,7 +247,8 @@ fn the_top_level_modules_import_in_one_direction() {
         ("ffi", &["core", "model"]),
         ("description", &["core", "model"]),
         ("fmi2", &["ffi", "core", "model", "description"]),
-        ("testing", &["fmi2", "core", "model", "description"]),
+        ("fmi3", &["ffi", "core", "model", "description"]),
+        ("testing", &["fmi2", "fmi3", "core", "model", "description"]),
     ];
     let graphs = folder_graphs();
     let root = graphs.get(Path::new("")).cloned().unwrap_or_default();

@@ -211,3 +211,5 @@ impl Model for SwitchingLaw {
 
 #[cfg(feature = "fmi-export")]
 fmu_runtime::export_fmi2!(crate::SwitchingLaw);
+#[cfg(feature = "fmi-export")]
+fmu_runtime::export_fmi3!(crate::SwitchingLaw);

@@ -15,8 +15,8 @@ impl<M: Model, S: Sink> Instance<M, S> {
             return Err(error(format!(
                 "value reference {vr} is {} ({}), not {}",
                 spec.name,
-                spec.ty.fmi_name(),
-                ty.fmi_name()
+                S::type_name(spec.ty),
+                S::type_name(ty)
             )));
         }
         Ok(v)

@@ -162,6 +162,9 @@ mod tests {
     struct Silent;
     impl Sink for Silent {
         fn send(&self, _: Status, _: &'static str, _: &str) {}
+        fn type_name(ty: crate::model::Type) -> &'static str {
+            ty.fmi_name()
+        }
     }
 
     crate::variables! {

@@ -9,13 +9,15 @@ use super::time::check_experiment;
 use crate::model::{Model, Values, VariableSet};
 
 impl<M: Model, S: Sink> Instance<M, S> {
-    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Outcome {
+    /// The experiment's tolerance, start and stop time (FMI 2.0's fmi2SetupExperiment, the arguments of FMI
+    /// 3.0's fmi3EnterInitializationMode); `call` names the standard's function in the logInfo message.
+    pub fn setup_experiment(&mut self, call: &str, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Outcome {
         check_experiment(start, stop).map_err(error)?;
         self.start_time = start;
         self.time = start;
         self.stop_time = stop;
         self.trace(|| format!("startTime = {start:?}, stopTime = {stop:?}, tolerance = {tolerance:?}"));
-        // FMI 2.0: a defined tolerance is for the slave's error-controlled solver. It becomes the model's
+        // FMI 2.0 and 3.0: a defined tolerance is for the FMU's error-controlled solver. It becomes the model's
         // tolerance variable (a value set for that variable afterwards still wins).
         if let (Some(tolerance), Some(v)) = (tolerance, M::TOLERANCE) {
             if let Some(why) = self.reject(v, tolerance) {
@@ -28,7 +30,7 @@ impl<M: Model, S: Sink> Instance<M, S> {
             // passes one), which changes the solution at the level of that tolerance.
             let spec = v.spec();
             self.logger.info(&format!(
-                "fmi2SetupExperiment: tolerance = {} adopted as {} (was {})",
+                "{call}: tolerance = {} adopted as {} (was {})",
                 spec.format_value(tolerance),
                 spec.name,
                 spec.format_value(before)

@@ -1,16 +1,17 @@
 //! Logging, standard-neutral: the log categories the FMU declares, the debug-logging settings that
 //! choose among the messages, and the [`Sink`] trait through which a standard's callback receives them
-//! (FMI 2.0's variadic logger: fmi2/logger.rs).
+//! (FMI 2.0's variadic logger: fmi2/logger.rs; FMI 3.0's log-message callback: fmi3/logger.rs).
 
 use super::status::Status;
+use crate::model::Type;
 
 /// The log categories declared in modelDescription.xml, with the status each one reports.
 pub const CATEGORIES: &[(&str, &str)] = &[
     ("logStatusWarning", "Warnings: the computation goes on, something is not quite right"),
-    ("logStatusDiscard", "A step that could not be completed (fmi2Discard)"),
-    ("logStatusError", "Rejected calls and values (fmi2Error)"),
-    ("logStatusFatal", "Unrecoverable failures (fmi2Fatal)"),
-    ("logInfo", "Settings the FMU adopts from the importer, e.g. a tolerance from fmi2SetupExperiment"),
+    ("logStatusDiscard", "A step that could not be completed (status Discard)"),
+    ("logStatusError", "Rejected calls and values (status Error)"),
+    ("logStatusFatal", "Unrecoverable failures (status Fatal)"),
+    ("logInfo", "Settings the FMU adopts from the importer, e.g. the tolerance of the experiment"),
     ("logAll", "Everything else: the calls and their arguments, for debugging"),
 ];
 /// The category of [`Logger::info`] messages (OK status, sent with debug logging on).
@@ -26,9 +27,13 @@ fn category_of(status: Status) -> usize {
     }
 }
 
-/// Where a standard's messages go: its logger callback, called with the category's name.
+/// Where a standard's messages go: its logger callback, called with the category's name. The sink is
+/// the standard's side of an instance, so it also gives the standard's words where a message of the core
+/// needs them.
 pub trait Sink: Clone {
     fn send(&self, status: Status, category: &'static str, message: &str);
+    /// The standard's name of a variable type in messages (FMI 2.0 `Real`, FMI 3.0 `Float64`).
+    fn type_name(ty: Type) -> &'static str;
 }
 
 /// The logging of one instance: the settings of fmi2Instantiate / fmi2SetDebugLogging, and its sink.

@@ -1,13 +1,13 @@
 //! The runtime's core, standard-independent: the [`Instance`] and every call's behaviour in safe Rust,
 //! the one checked evaluation of both interfaces, snapshots and their byte format. Imports
 //! [`model`](crate::model) only: no C type, no standard's status or state table (each standard's folder,
-//! fmi2/ today, maps its calls onto these).
+//! fmi2/ and fmi3/, maps its calls onto these).
 //!
 //! | file | holds | imports |
 //! |---|---|---|
 //! | status.rs | [`Status`], [`Notice`], [`Outcome`] | - |
 //! | state.rs | [`State`] (the states of every interface), [`Interface`], a state's [`Phase`](crate::model::Phase) | model |
-//! | log.rs | [`CATEGORIES`](log::CATEGORIES), [`Logger`](log::Logger), the [`Sink`](log::Sink) trait a standard's callback implements | status |
+//! | log.rs | [`CATEGORIES`](log::CATEGORIES), [`Logger`](log::Logger), the [`Sink`](log::Sink) trait a standard's callback implements | status, model |
 //! | time.rs | the checks of start, stop and current time | - |
 //! | instance.rs | [`Instance`]: what one instance holds | log, state, status, model |
 //! | evaluate.rs | the one checked evaluation (outputs, derivatives, discrete locals against their declarations) | instance, log, state, status, model |

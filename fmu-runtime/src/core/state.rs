@@ -40,6 +40,21 @@ impl State {
         .find(|s| *s as u8 == code)
     }
 
+    /// The state's name as the core and FMI 2.0 give it (FMI 3.0 names two of them otherwise: fmi3/).
+    pub const fn name(self) -> &'static str {
+        match self {
+            State::Instantiated => "Instantiated",
+            State::InitializationMode => "InitializationMode",
+            State::StepComplete => "StepComplete",
+            State::StepFailed => "StepFailed",
+            State::Terminated => "Terminated",
+            State::Error => "Error",
+            State::Fatal => "Fatal",
+            State::EventMode => "EventMode",
+            State::ContinuousTimeMode => "ContinuousTimeMode",
+        }
+    }
+
     /// The state's bit in a state table's set of states.
     pub const fn bit(self) -> u16 {
         1 << (self as u8)

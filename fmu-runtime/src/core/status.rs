@@ -32,6 +32,9 @@ impl Notice {
     pub fn new(status: Status, message: String) -> Notice {
         Notice(Box::new(Explained { status, message }))
     }
+    pub fn status(&self) -> Status {
+        self.0.status
+    }
     pub fn into_parts(self) -> (Status, String) {
         let Explained { status, message } = *self.0;
         (status, message)

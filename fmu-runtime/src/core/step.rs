@@ -10,8 +10,24 @@ use super::time::{is_past_stop, TIME_TOLERANCE};
 use crate::model::Model;
 
 impl<M: Model, S: Sink> Instance<M, S> {
+    /// FMI 2.0's step: a failed step leaves the instance in StepFailed with fmi2Terminated set (§4.2.3:
+    /// after fmi2Discard the master may only inquire, terminate or reset).
     #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Outcome {
+        let outcome = self.step(t, h);
+        if outcome.as_ref().is_err_and(|notice| notice.status() == Status::Discard) {
+            self.state = State::StepFailed;
+            self.terminated = true;
+        }
+        outcome
+    }
+
+    /// The step itself, from `t` to `t + h`: refused (Error) for arguments the instance cannot take, or
+    /// failed (Discard) with every value as it was at `t`, the instance still in its state. FMI 3.0's
+    /// fmi3Discard means exactly that ("the FMU is in the same state as before the call"), so fmi3DoStep
+    /// calls this; FMI 2.0's [`Instance::do_step`] adds its state change.
+    #[inline]
+    pub fn step(&mut self, t: f64, h: f64) -> Outcome {
         self.trace(|| format!("doStep t = {t:?}, h = {h:?}"));
         if !(h > 0.0 && h.is_finite()) {
             return Err(error(format!("communicationStepSize = {h:?} must be positive and finite")));
@@ -66,8 +82,6 @@ impl<M: Model, S: Sink> Instance<M, S> {
                 if !M::STEP_WRITES_ONLY_ON_SUCCESS {
                     self.values.copy_calculated_from(&self.saved);
                 }
-                self.state = State::StepFailed;
-                self.terminated = true;
                 Err(Notice::new(
                     Status::Discard,
                     format!("step from t = {t:?} by h = {h:?} failed: {why}; the state of t = {t:?} is kept"),

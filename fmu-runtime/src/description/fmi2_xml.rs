@@ -2,10 +2,12 @@
 //! values a binary was built with), and the GUID: a name-based UUID of that description itself written
 //! with an empty GUID, so a binary and an XML from different tables disagree.
 
-use super::guid::{cached, name_based};
+use super::guid::cached;
+use super::shared::{
+    self, dependency_text, initial_unknowns, outputs, real_text, DefaultExperiment, LogCategories, UnitDefinitions,
+};
 use super::starts::{declared, Starts};
-use crate::core::log::CATEGORIES;
-use crate::model::{check_table, continuous_states, is_continuous_state, Causality, Initial, Model, Type, VariableSet};
+use crate::model::{continuous_states, Initial, Model, Type, VariableSet};
 use serde::Serialize;
 
 #[derive(Serialize)]
@@ -104,56 +106,6 @@ struct CoSimulation {
 }
 
 #[derive(Serialize)]
-struct UnitDefinitions {
-    #[serde(rename = "Unit")]
-    units: Vec<Unit>,
-}
-
-impl UnitDefinitions {
-    fn is_empty(&self) -> bool {
-        self.units.is_empty()
-    }
-}
-
-#[derive(Serialize)]
-struct Unit {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "BaseUnit", skip_serializing_if = "Option::is_none")]
-    base: Option<BaseUnit>,
-}
-
-#[derive(Serialize)]
-struct BaseUnit {
-    #[serde(rename = "@s", skip_serializing_if = "Option::is_none")]
-    s: Option<i32>,
-}
-
-#[derive(Serialize)]
-struct LogCategories {
-    #[serde(rename = "Category")]
-    categories: Vec<Category>,
-}
-
-#[derive(Serialize)]
-struct Category {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "@description")]
-    description: &'static str,
-}
-
-#[derive(Serialize)]
-struct DefaultExperiment {
-    #[serde(rename = "@startTime")]
-    start: f64,
-    #[serde(rename = "@stopTime")]
-    stop: f64,
-    #[serde(rename = "@stepSize")]
-    step: f64,
-}
-
-#[derive(Serialize)]
 struct ModelVariables {
     #[serde(rename = "ScalarVariable")]
     variables: Vec<ScalarVariable>,
@@ -200,10 +152,6 @@ struct RealAttributes {
     derivative: Option<usize>,
 }
 
-fn real_text(x: Option<f64>) -> Option<String> {
-    x.map(|x| format!("{x:?}"))
-}
-
 #[derive(Serialize)]
 struct IntegerAttributes {
     #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
@@ -246,8 +194,7 @@ impl Unknowns {
 struct UnknownElement {
     #[serde(rename = "@index")]
     index: usize,
-    /// Always written, empty included: a missing list would mean "depends on everything", and tools
-    /// such as OMSimulator then see algebraic loops in a feedback loop that has none.
+    /// Always written, empty included (shared.rs, `dependency_text`).
     #[serde(rename = "@dependencies")]
     dependencies: String,
 }
@@ -258,10 +205,7 @@ fn index_of<V: VariableSet>(v: V) -> usize {
 }
 
 fn unknown<V: VariableSet>(v: V, deps: &[V]) -> UnknownElement {
-    let mut indices: Vec<usize> = deps.iter().map(|&d| index_of(d)).collect();
-    indices.sort_unstable();
-    let dependencies = indices.iter().map(usize::to_string).collect::<Vec<_>>().join(" ");
-    UnknownElement { index: index_of(v), dependencies }
+    UnknownElement { index: index_of(v), dependencies: dependency_text(deps.iter().map(|&d| index_of(d)).collect()) }
 }
 
 fn scalar_variable<V: VariableSet>(v: V, starts: Starts<V>) -> ScalarVariable {
@@ -293,29 +237,8 @@ fn scalar_variable<V: VariableSet>(v: V, starts: Starts<V>) -> ScalarVariable {
     }
 }
 
-fn units<V: VariableSet>() -> UnitDefinitions {
-    let mut names: Vec<&'static str> = V::ALL.iter().filter_map(|v| v.spec().unit).collect();
-    names.sort_unstable();
-    names.dedup();
-    let units =
-        names.into_iter().map(|name| Unit { name, base: (name == "s").then_some(BaseUnit { s: Some(1) }) }).collect();
-    UnitDefinitions { units }
-}
-
 fn document<M: Model>(guid: String, starts: Starts<M::Var>) -> FmiModelDescription {
     let all = M::Var::ALL;
-    let outputs: Vec<M::Var> = all.iter().copied().filter(|v| v.spec().causality == Causality::Output).collect();
-    // FMI 2.0 §2.2.8: InitialUnknowns are the calculated outputs, the calculated continuous states and
-    // every state derivative, in ModelVariables order.
-    let initial_unknowns: Vec<M::Var> = all
-        .iter()
-        .copied()
-        .filter(|&v| {
-            let s = v.spec();
-            let calculated = s.initial == Initial::Calculated;
-            (calculated && (s.causality == Causality::Output || is_continuous_state(v))) || s.derivative_of.is_some()
-        })
-        .collect();
     FmiModelDescription {
         fmi_version: "2.0",
         model_name: M::INFO.identifier,
@@ -340,37 +263,27 @@ fn document<M: Model>(guid: String, starts: Starts<M::Var>) -> FmiModelDescripti
             asynchronous: false,
             common: Capabilities::of::<M>(),
         },
-        units: units::<M::Var>(),
-        log_categories: LogCategories {
-            categories: CATEGORIES.iter().map(|&(name, description)| Category { name, description }).collect(),
-        },
-        default_experiment: DefaultExperiment {
-            start: 0.0,
-            stop: M::INFO.default_stop_time,
-            step: M::INFO.default_step_size,
-        },
+        units: UnitDefinitions::of::<M::Var>(),
+        log_categories: LogCategories::all(),
+        default_experiment: DefaultExperiment::of::<M>(),
         model_variables: ModelVariables { variables: all.iter().map(|&v| scalar_variable(v, starts)).collect() },
         model_structure: ModelStructure {
-            outputs: Unknowns { unknowns: outputs.iter().map(|&v| unknown(v, v.spec().output_dependencies)).collect() },
+            outputs: Unknowns {
+                unknowns: outputs::<M::Var>().into_iter().map(|v| unknown(v, v.spec().output_dependencies)).collect(),
+            },
             derivatives: Unknowns {
                 unknowns: continuous_states::<M::Var>()
                     .map(|(_, d)| unknown(d, d.spec().output_dependencies))
                     .collect(),
             },
             initial_unknowns: Unknowns {
-                unknowns: initial_unknowns.iter().map(|&v| unknown(v, v.spec().initial_dependencies)).collect(),
+                unknowns: initial_unknowns::<M::Var>()
+                    .into_iter()
+                    .map(|v| unknown(v, v.spec().initial_dependencies))
+                    .collect(),
             },
         },
     }
-}
-
-fn render(doc: &FmiModelDescription) -> String {
-    let mut xml = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    let mut serializer = quick_xml::se::Serializer::new(&mut xml);
-    serializer.indent(' ', 2);
-    doc.serialize(serializer).expect("a model description always serializes");
-    xml.push('\n');
-    xml
 }
 
 /// The GUID of a model: a version-5 UUID of its description written with an empty GUID.
@@ -388,11 +301,11 @@ pub fn guid_of<M: Model>() -> &'static str {
 
 /// The GUID of the description with these start values in place of the table's.
 pub fn guid_with<M: Model>(starts: Starts<M::Var>) -> String {
-    name_based(&render(&document::<M>(String::new(), starts)))
+    shared::token_with::<M, _>(starts, document::<M>)
 }
 
 /// The complete modelDescription.xml of a model. Panics if the table breaks a rule of
-/// [`check_table`]: that is a bug of the model, found by its tests.
+/// [`check_table`](crate::model::check_table): that is a bug of the model, found by its tests.
 pub fn model_description<M: Model>() -> String {
     model_description_with::<M>(&[])
 }
@@ -400,11 +313,5 @@ pub fn model_description<M: Model>() -> String {
 /// The modelDescription.xml of a binary built with these start values (its own table then holds them,
 /// so its GUID is this description's).
 pub fn model_description_with<M: Model>(starts: Starts<M::Var>) -> String {
-    let checked = check_table::<M::Var>()
-        .and_then(|()| M::INPUT_DERIVATIVES.check(Causality::Input))
-        .and_then(|()| M::OUTPUT_DERIVATIVES.check(Causality::Output));
-    if let Err(e) = checked {
-        panic!("{}: invalid variable table: {e}", M::INFO.identifier);
-    }
-    render(&document::<M>(guid_with::<M>(starts), starts))
+    shared::described_with::<M, _>(starts, document::<M>)
 }

@@ -1,13 +1,25 @@
 //! documentation/index.html of an FMU: the model's own text plus the variable table, from the table.
 
 use super::fmi2_xml::guid_with;
+use super::fmi3_xml::token_with;
 use super::starts::{declared, Starts};
 use crate::core::log::CATEGORIES;
-use crate::model::{Model, VariableSet};
+use crate::model::{Model, Type, VariableSet};
 
 /// Text for HTML, inside elements and inside double-quoted attributes alike (the one escaper of the project).
 pub fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// What the page says differently for each standard.
+struct Standard {
+    version: &'static str,
+    /// `fmi2` or `fmi3`: the prefix of the status names.
+    prefix: &'static str,
+    /// "GUID" or "instantiation token", and its value.
+    token_name: &'static str,
+    token: String,
+    type_name: fn(Type) -> &'static str,
 }
 
 pub fn index_html<M: Model>() -> String {
@@ -16,6 +28,29 @@ pub fn index_html<M: Model>() -> String {
 
 /// The page of a binary built with these start values (see [`model_description_with`](super::model_description_with)).
 pub fn index_html_with<M: Model>(starts: Starts<M::Var>) -> String {
+    let token = guid_with::<M>(starts);
+    page::<M>(starts, Standard { version: "2.0", prefix: "fmi2", token_name: "GUID", token, type_name: Type::fmi_name })
+}
+
+/// The page of the FMI 3.0 FMU (the same binary's), with FMI 3.0's names.
+pub fn index_html3<M: Model>() -> String {
+    index_html3_with::<M>(&[])
+}
+
+/// [`index_html3`] of a binary built with these start values.
+pub fn index_html3_with<M: Model>(starts: Starts<M::Var>) -> String {
+    let token = token_with::<M>(starts);
+    let standard = Standard {
+        version: "3.0",
+        prefix: "fmi3",
+        token_name: "instantiation token",
+        token,
+        type_name: Type::fmi3_name,
+    };
+    page::<M>(starts, standard)
+}
+
+fn page<M: Model>(starts: Starts<M::Var>, standard: Standard) -> String {
     let info = &M::INFO;
     let mut rows = String::new();
     for &v in M::Var::ALL {
@@ -26,7 +61,7 @@ pub fn index_html_with<M: Model>(starts: Starts<M::Var>) -> String {
             "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(s.name),
             v.vr(),
-            s.ty.fmi_name(),
+            (standard.type_name)(s.ty),
             s.causality.fmi_name(),
             s.variability.fmi_name(),
             show(s.start),
@@ -50,17 +85,20 @@ pre{{background:#f4f4f4;padding:.5em}}</style></head>
 <table><tr><th>name</th><th>value reference</th><th>type</th><th>causality</th><th>variability</th><th>start</th><th>min</th><th>max</th><th>unit</th><th>description</th></tr>
 {rows}</table>
 <h2>FMI behaviour</h2>
-<p>FMI 2.0, co-simulation and model exchange; GUID <code>{guid}</code>. Values are checked when set: a value outside its range,
+<p>FMI {version}, co-simulation and model exchange; {token_name} <code>{guid}</code>. Values are checked when set: a value outside its range,
 a non-finite number, an unknown value reference or a variable of another type is refused with
-<code>fmi2Error</code> and a log message naming the variable and the value, and nothing is changed.
-A step whose result is not finite returns <code>fmi2Discard</code> and keeps the state at its start.
+<code>{prefix}Error</code> and a log message naming the variable and the value, and nothing is changed.
+A step whose result is not finite returns <code>{prefix}Discard</code> and keeps the state at its start.
 FMU states can be saved, restored and serialized. Log categories: {categories}.</p>
 </body></html>
 "#,
         id = escape(info.identifier),
         description = escape(info.description),
         body = info.documentation_html,
-        guid = guid_with::<M>(starts),
+        guid = standard.token,
+        version = standard.version,
+        token_name = standard.token_name,
+        prefix = standard.prefix,
         categories = CATEGORIES.iter().map(|(name, _)| format!("<code>{name}</code>")).collect::<Vec<_>>().join(", "),
     )
 }

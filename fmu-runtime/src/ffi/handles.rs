@@ -76,11 +76,12 @@ pub(crate) fn with<T: Any, R>(handle: *mut c_void, f: impl FnOnce(&mut T) -> R) 
     Some(f(snapshot))
 }
 
-/// Frees the state behind `handle` if it is a live one of type `T`; `false` (and nothing freed) otherwise.
-pub(crate) fn free<T: Any>(handle: *mut c_void) -> bool {
+/// Frees the state behind `handle` if it is a live one of type `T` that `ours` accepts; `false` (and
+/// nothing freed) otherwise. `ours` runs under the lock, as `with`'s closure does.
+pub(crate) fn free<T: Any>(handle: *mut c_void, ours: impl FnOnce(&T) -> bool) -> bool {
     let mut registry = registry();
     let key = handle as usize;
-    if !registry.live.get(&key).is_some_and(|entry| entry.snapshot.is::<T>()) {
+    if !registry.live.get(&key).and_then(|entry| entry.snapshot.downcast_ref::<T>()).is_some_and(ours) {
         return false;
     }
     registry.live.remove(&key);

@@ -45,6 +45,8 @@ pub trait Call: Copy {
     fn is_allowed(self, interface: Interface, state: State) -> bool;
     /// What a refusal adds to "not allowed in state ...", where the state alone does not explain it.
     fn refusal_note(self) -> &'static str;
+    /// The standard's name of a state, for the refusal of a call the state does not allow.
+    fn state_name(state: State) -> &'static str;
 }
 
 /// Marks memory as a slot of one type made by this binary: the address of a static of the binary (each
@@ -209,7 +211,7 @@ pub(crate) unsafe fn with_instance<M: Model, S: Sink + 'static, C: Call>(
     let instance = unsafe { &mut *slot.instance.get() };
     let state = instance.state;
     if !call.is_allowed(instance.interface, state) {
-        let why = format!("not allowed in state {state:?}{}", call.refusal_note());
+        let why = format!("not allowed in state {}{}", C::state_name(state), call.refusal_note());
         return refused(&instance.logger, call, error(why));
     }
     match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {

@@ -1,24 +1,10 @@
 //! Every FMI 2.0 function that takes an instance, as one enum: its code while it runs, its name in log
 //! messages. Which state allows which call is the state tables' (state_machine/).
 
-/// Declares the [`Call`] enum and [`Call::ALL`] from one list, so the two cannot drift apart.
-macro_rules! calls {
-    ($($(#[$doc:meta])* $call:ident,)+) => {
-        /// Every FMI 2.0 function that takes an instance (co-simulation, then model exchange's own).
-        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-        #[repr(u8)]
-        pub enum Call {
-            $($(#[$doc])* $call,)+
-        }
-
-        impl Call {
-            /// Every call, in declaration order.
-            pub const ALL: &'static [Call] = &[$(Call::$call,)+];
-        }
-    };
-}
+use crate::ffi::calls::calls;
 
 calls! {
+    "fmi2";
     SetDebugLogging,
     FreeInstance,
     SetupExperiment,
@@ -64,16 +50,6 @@ calls! {
 }
 
 impl Call {
-    /// A nonzero code for the call (its position in [`Call::ALL`] plus one), kept in an atomic while the
-    /// call runs.
-    pub fn code(self) -> u8 {
-        self as u8 + 1
-    }
-
-    pub fn from_code(code: u8) -> Option<Call> {
-        Self::ALL.get(usize::from(code).checked_sub(1)?).copied()
-    }
-
     /// What a refusal adds to "not allowed in state ...", where the state alone does not explain it.
     pub fn refusal_note(self) -> &'static str {
         match self {
@@ -83,11 +59,6 @@ impl Call {
             }
             _ => "",
         }
-    }
-
-    /// The standard's name of the function, for log messages.
-    pub fn name(self) -> String {
-        format!("fmi2{self:?}")
     }
 }
 

@@ -9,12 +9,12 @@ use super::call::Call;
 use super::logger::{log_without_instance, Callback};
 use super::types::*;
 use crate::core::log::Logger;
-use crate::core::{error, Instance, Interface, Outcome, Status};
-use crate::ffi::args::{null, reference, slice};
+use crate::core::{Instance, Interface, Outcome, Status};
+use crate::ffi::args::reference;
 use crate::ffi::panic::catch;
-use crate::ffi::slot;
+use crate::ffi::{instantiate, slot, text};
 use crate::model::Model;
-use std::ffi::{c_char, c_int, CStr};
+use std::ffi::{c_char, c_int};
 
 /// An FMI 2.0 instance: the core's, logging through the importer's callback.
 pub(crate) type Fmi2Instance<M> = Instance<M, Callback>;
@@ -63,15 +63,14 @@ pub unsafe fn instantiate<M: Model>(
     unsafe {
         // Without the callbacks there is no one to tell why: NULL (or a misaligned pointer) is refused silently.
         let Ok(functions) = reference(functions, "functions") else { return std::ptr::null_mut() };
-        let name = if instance_name.is_null() { c"" } else { CStr::from_ptr(instance_name) };
+        let name = instantiate::name(instance_name);
         let result = catch(|| {
-            let expected = crate::description::guid_of::<M>();
             let refuse = |why: String| {
                 log_without_instance(functions, name, Status::Error, &format!("fmi2Instantiate: {why}"));
                 std::ptr::null_mut()
             };
-            if name.to_bytes().iter().all(u8::is_ascii_whitespace) {
-                return refuse("instanceName must not be NULL or empty".into());
+            if let Err(why) = instantiate::check_name(name) {
+                return refuse(why);
             }
             let interface = match fmu_type {
                 t if t == fmi2Type::fmi2CoSimulation as c_int => Interface::CoSimulation,
@@ -82,14 +81,12 @@ pub unsafe fn instantiate<M: Model>(
                     ))
                 }
             };
-            let guid = if fmu_guid.is_null() { Default::default() } else { CStr::from_ptr(fmu_guid).to_string_lossy() };
-            if guid != expected {
-                return refuse(format!(
-                    "GUID {guid:?} does not match this binary's {expected:?}: modelDescription.xml and binary are from different builds"
-                ));
-            }
+            let guid = match instantiate::check_token(fmu_guid, crate::description::guid_of::<M>(), "GUID") {
+                Ok(guid) => guid,
+                Err(why) => return refuse(why),
+            };
             let logger = Logger::new(Callback::new(functions, name), logging_on != fmi2False);
-            slot::into_component(Instance::<M, Callback>::new(logger, interface, guid.into_owned()))
+            slot::into_component(Instance::<M, Callback>::new(logger, interface, guid))
         });
         result.unwrap_or_else(|report| {
             // A panic (in the model's description, say) is told like any refusal, as Fatal; a panic of
@@ -128,13 +125,7 @@ pub unsafe fn set_debug_logging<M: Model>(
     // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::SetDebugLogging, |inst| {
-            let names = slice(categories, n, "categories[]")?;
-            let names = names
-                .iter()
-                .map(|&p| if p.is_null() { Err(null("a category")) } else { Ok(CStr::from_ptr(p).to_string_lossy()) })
-                .collect::<Result<Vec<_>, _>>()?;
-            let names: Vec<&str> = names.iter().map(|s| s.as_ref()).collect();
-            inst.logger.configure(logging_on != fmi2False, &names).map_err(error)
+            text::configure(&mut inst.logger, logging_on != fmi2False, categories, n)
         })
     }
 }
@@ -156,7 +147,7 @@ pub unsafe fn setup_experiment<M: Model>(
         with_instance::<M>(c, Call::SetupExperiment, |inst| {
             let tolerance = (tolerance_defined != fmi2False).then_some(tolerance);
             let stop = (stop_time_defined != fmi2False).then_some(stop_time);
-            inst.setup_experiment(tolerance, start_time, stop)
+            inst.setup_experiment("fmi2SetupExperiment", tolerance, start_time, stop)
         })
     }
 }

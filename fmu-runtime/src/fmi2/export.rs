@@ -306,24 +306,14 @@ macro_rules! export_fmi2 {
             /// that the XML, its GUID and the code come from one compilation. NULL if it cannot be made.
             #[no_mangle]
             pub extern "C" fn syncfmuModelDescription() -> *const c_char {
-                static XML: std::sync::OnceLock<Option<std::ffi::CString>> = std::sync::OnceLock::new();
-                let text = XML.get_or_init(|| {
-                    std::panic::catch_unwind($crate::description::model_description::<M>)
-                        .ok()
-                        .and_then(|xml| std::ffi::CString::new(xml).ok())
-                });
-                text.as_ref().map_or(std::ptr::null(), |t| t.as_ptr())
+                static TEXT: std::sync::OnceLock<Option<std::ffi::CString>> = std::sync::OnceLock::new();
+                $crate::ffi::text::once(&TEXT, $crate::description::model_description::<M>)
             }
             /// Not FMI: this binary's documentation/index.html, as [`syncfmuModelDescription`].
             #[no_mangle]
             pub extern "C" fn syncfmuDocumentation() -> *const c_char {
-                static HTML: std::sync::OnceLock<Option<std::ffi::CString>> = std::sync::OnceLock::new();
-                let text = HTML.get_or_init(|| {
-                    std::panic::catch_unwind($crate::description::index_html::<M>)
-                        .ok()
-                        .and_then(|html| std::ffi::CString::new(html).ok())
-                });
-                text.as_ref().map_or(std::ptr::null(), |t| t.as_ptr())
+                static TEXT: std::sync::OnceLock<Option<std::ffi::CString>> = std::sync::OnceLock::new();
+                $crate::ffi::text::once(&TEXT, $crate::description::index_html::<M>)
             }
         }
         $crate::export_fmi2_model_exchange!($model);

@@ -4,6 +4,7 @@
 use super::types::{fmi2CallbackFunctions, fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
 use crate::core::log::{Logger, Sink};
 use crate::core::Status;
+use crate::model::Type;
 use std::ffi::{CStr, CString};
 
 /// The importer's logger callback and what it is called with.
@@ -26,6 +27,11 @@ impl Callback {
 }
 
 impl Sink for Callback {
+    /// FMI 2.0's type names: Real, Integer, Boolean.
+    fn type_name(ty: Type) -> &'static str {
+        ty.fmi_name()
+    }
+
     fn send(&self, status: Status, category: &'static str, message: &str) {
         let Some(callback) = self.callback else { return };
         let category = CString::new(category).unwrap_or_default();

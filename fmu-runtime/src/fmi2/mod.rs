@@ -12,7 +12,7 @@
 //! | types.rs | the C types (fmi2TypesPlatform.h, fmi2FunctionTypes.h), fmi2Status from the core's status | core |
 //! | call.rs | [`Call`](call::Call): every function that takes an instance, its code and name | - |
 //! | state_machine/ | one table per interface (co_simulation.rs, model_exchange.rs), mod.rs picks one | call, core, ffi |
-//! | logger.rs | the variadic logger callback as the core's log sink | types, core |
+//! | logger.rs | the variadic logger callback as the core's log sink | types, core, model |
 //! | common.rs | instantiate, free, debug logging, setup, initialization, terminate, reset; `with_instance` | call, logger, types, core, ffi, model, description |
 //! | values.rs | get and set of every type, directional derivatives | call, common, types, core, ffi, model |
 //! | fmu_state.rs | FMU states: get, set, free, serialize, deserialize | call, common, state_machine, types, core, ffi, model |

@@ -2,16 +2,15 @@
 //! both interfaces. The hot path of a co-simulation (set inputs, step, get outputs) runs through here.
 
 use super::call::Call;
-use super::common::{with_instance, Fmi2Instance};
+use super::common::with_instance;
 use super::types::*;
-use crate::core::{error, Outcome};
-use crate::ffi::args::{overlaps, slice, slice_mut};
+use crate::core::error;
+use crate::ffi::args::slice;
+use crate::ffi::values::{directional_derivative, refs_and_values, Seeded};
 use crate::model::{Model, Type};
-use std::borrow::Cow;
 
-/// The body of every fmi2Get{Real,Integer,Boolean}. Inlined into each (as `with_instance` is): the call,
-/// the type and the conversion are then constants there, and no codegen unit boundary of the model's
-/// crate can leave the body behind a call (it did once, by chance of placement: +30 instructions a get).
+/// The body of every fmi2Get{Real,Integer,Boolean}. Inlined into each (as `with_instance` and
+/// `refs_and_values` are): the call, the type and the conversion are then constants there.
 ///
 /// # Safety
 /// As the function that calls this one: [the C functions' contract](crate::fmi2#the-c-functions-contract), with
@@ -30,38 +29,9 @@ unsafe fn get<M: Model, T>(
     // the calls below rely on.
     unsafe {
         with_instance::<M>(c, call, |inst| {
-            let vrs = slice(vr, n, "vr[]")?;
-            if overlaps(vr, n, value, n) {
-                return get_over_references(inst, ty, vr, n, value, convert);
-            }
-            let out = slice_mut(value, n, "value[]")?;
-            inst.get(ty, vrs, out, convert)
+            refs_and_values(vr, value, n, ["vr[]", "value[]"], |vrs, out| inst.get(ty, vrs, out, convert))
         })
     }
-}
-
-/// [`get`] with the values to be written over the value references (one buffer passed twice): the
-/// references are copied first, so that no `&[u32]` and `&mut [T]` share memory and each reference is
-/// read before any value overwrites it. Off the hot path.
-///
-/// # Safety
-/// As [`get`].
-#[cold]
-#[inline(never)]
-unsafe fn get_over_references<M: Model, T>(
-    inst: &mut Fmi2Instance<M>,
-    ty: Type,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    value: *mut T,
-    convert: impl Fn(f64) -> T,
-) -> Outcome {
-    // SAFETY: as this function's contract; the slice of the references is not used after the copy (nor is
-    // the caller's: a slice passed in would stay borrowed for the whole call).
-    let vrs = unsafe { slice(vr, n, "vr[]")? }.to_vec();
-    // SAFETY: as this function's contract, and no other slice of this memory is in use any more.
-    let out = unsafe { slice_mut(value, n, "value[]")? };
-    inst.get(ty, &vrs, out, convert)
 }
 
 /// The body of every fmi2Set{Real,Integer,Boolean}, inlined into each as [`get`] is.
@@ -249,27 +219,18 @@ pub unsafe fn get_directional_derivative<M: Model>(
     // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::GetDirectionalDerivative, |inst| {
-            // An input array that shares memory with dvUnknown (dvKnown in place, say) is copied before
-            // the output slice is made, and so read as it was on entry.
-            let unknowns = copied_if(
-                slice(unknown, n_unknown, "vUnknown_ref[]")?,
-                overlaps(unknown, n_unknown, dv_unknown, n_unknown),
-            );
-            let knowns =
-                copied_if(slice(known, n_known, "vKnown_ref[]")?, overlaps(known, n_known, dv_unknown, n_unknown));
-            let seed =
-                copied_if(slice(dv_known, n_known, "dvKnown[]")?, overlaps(dv_known, n_known, dv_unknown, n_unknown));
-            let dv_unknown = slice_mut(dv_unknown, n_unknown, "dvUnknown[]")?;
-            inst.directional_derivative(&unknowns, &knowns, &seed, dv_unknown)
+            let names = ["vUnknown_ref[]", "vKnown_ref[]", "dvKnown[]", "dvUnknown[]"];
+            let (knowns, seed, sensitivity) = (known, dv_known, dv_unknown);
+            let a = Seeded {
+                unknowns: unknown,
+                n_unknowns: n_unknown,
+                knowns,
+                n_knowns: n_known,
+                seed,
+                sensitivity,
+                names,
+            };
+            directional_derivative(inst, a)
         })
-    }
-}
-
-/// The slice itself, or a copy of it where it shares memory with an output.
-fn copied_if<T: Clone>(s: &[T], copy: bool) -> Cow<'_, [T]> {
-    if copy {
-        Cow::Owned(s.to_vec())
-    } else {
-        Cow::Borrowed(s)
     }
 }

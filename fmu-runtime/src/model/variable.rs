@@ -58,10 +58,20 @@ pub enum Type {
 }
 
 impl Type {
+    /// FMI 2.0's name of the type.
     pub const fn fmi_name(self) -> &'static str {
         match self {
             Type::Real => "Real",
             Type::Integer => "Integer",
+            Type::Boolean => "Boolean",
+        }
+    }
+
+    /// FMI 3.0's name of the type (its element in modelDescription.xml, its fmi3Get and fmi3Set functions).
+    pub const fn fmi3_name(self) -> &'static str {
+        match self {
+            Type::Real => "Float64",
+            Type::Integer => "Int32",
             Type::Boolean => "Boolean",
         }
     }
@@ -204,14 +214,15 @@ impl<V: 'static> Variable<V> {
 
     /// Why this variable may not be set to `value` in this phase, if it may not: the declarations'
     /// verdict, which the compiled rules ([`Rule::admits`](super::rules::Rule::admits)) must reproduce
-    /// (model/check.rs holds the two to it). The messages name FMI 2.0's calls, the one standard exported.
+    /// (model/check.rs holds the two to it). The messages name no standard's calls: both standards
+    /// exported give them.
     pub fn refusal(&self, phase: Phase, value: f64) -> Option<String> {
         if !self.is_settable() {
             return Some(format!("{} cannot be set: its causality is {}", self.name, self.causality.fmi_name()));
         }
         if phase != Phase::Setup && self.causality == Causality::Parameter && self.variability == Variability::Fixed {
             return Some(format!(
-                "{} is a fixed parameter: it can only be set before fmi2ExitInitializationMode (value {})",
+                "{} is a fixed parameter: it can only be set until initialization mode is left (value {})",
                 self.name,
                 self.format_value(value)
             ));

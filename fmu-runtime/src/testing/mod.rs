@@ -1,5 +1,8 @@
 //! An importer for tests and benchmarks: drives a model through the same C functions the exported
-//! symbols forward to, and records what the FMU logs. Enabled by the `testing` feature.
+//! symbols forward to, and records what the FMU logs. Enabled by the `testing` feature. This file is FMI
+//! 2.0's importer, fmi3.rs FMI 3.0's.
+
+pub mod fmi3;
 
 use crate::fmi2 as ffi;
 use crate::fmi2::*;

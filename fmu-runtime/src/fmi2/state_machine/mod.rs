@@ -15,7 +15,7 @@ mod co_simulation;
 mod model_exchange;
 
 use crate::core::{Interface, State};
-use crate::ffi::slot;
+use crate::ffi::calls::slot_call;
 use crate::fmi2::call::Call;
 
 /// Whether the interface's table allows this call in this state.
@@ -39,25 +39,12 @@ pub fn can_be_in(interface: Interface, state: State) -> bool {
     alive & state.bit() != 0
 }
 
-impl slot::Call for Call {
-    #[inline(always)]
-    fn code(self) -> u8 {
-        Call::code(self)
-    }
-    fn name_of_code(code: u8) -> Option<String> {
-        Call::from_code(code).map(Call::name)
-    }
-    fn name(self) -> String {
-        Call::name(self)
-    }
-    #[inline(always)]
-    fn is_allowed(self, interface: Interface, state: State) -> bool {
-        allows(self, interface, state)
-    }
-    fn refusal_note(self) -> &'static str {
-        Call::refusal_note(self)
-    }
+/// FMI 2.0 names its states as the core does.
+fn state_name(state: State) -> &'static str {
+    state.name()
 }
+
+slot_call!(Call, allows, state_name);
 
 #[cfg(test)]
 mod tests {
