@@ -1,8 +1,7 @@
 //! The FMUs this project builds: one entry per model crate.
 
 use crate::design::gain_file::GainFile;
-use fmu_runtime::description::index_html;
-use fmu_runtime::description::model_description;
+use fmu_runtime::description::{index_html, index_html3, model_description, model_description3};
 use fmu_runtime::Model;
 use std::path::{Path, PathBuf};
 
@@ -42,20 +41,70 @@ pub struct Description {
     pub extra: Files,
 }
 
+/// The FMI versions every model is packaged as: one binary exports both APIs (docs/fmi3.md).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fmi {
+    V2,
+    V3,
+}
+
+impl Fmi {
+    pub const ALL: [Fmi; 2] = [Fmi::V2, Fmi::V3];
+
+    /// The version as `--fmi` and a campaign's `fmi` name it.
+    pub fn number(self) -> u8 {
+        match self {
+            Fmi::V2 => 2,
+            Fmi::V3 => 3,
+        }
+    }
+
+    /// `2`, `3` or `all` (`--fmi` of package and describe).
+    pub fn parse_list(text: &str) -> Result<Vec<Fmi>, String> {
+        match text {
+            "all" => Ok(Fmi::ALL.to_vec()),
+            _ => Fmi::parse(text).map(|fmi| vec![fmi]),
+        }
+    }
+
+    /// `2` or `3`.
+    pub fn parse(text: &str) -> Result<Fmi, String> {
+        match text {
+            "2" => Ok(Fmi::V2),
+            "3" => Ok(Fmi::V3),
+            other => Err(format!("{other:?} is not an FMI version this project exports (2 or 3)")),
+        }
+    }
+
+    /// Where an FMU of this version goes below a packaging folder, and its golden copy below
+    /// modelDescription/: FMI 2.0 at the top, as it always was; FMI 3.0 in `fmi3/`.
+    pub fn folder(self) -> &'static str {
+        match self {
+            Fmi::V2 => "",
+            Fmi::V3 => "fmi3",
+        }
+    }
+}
+
 pub struct Fmu {
     /// modelIdentifier: the name of the .fmu, of its binary and of the golden XML.
     pub identifier: &'static str,
     /// The Cargo package that holds the model.
     pub package: &'static str,
-    /// The model's description as the tools' own build of the model gives it (with the default gain): what
-    /// `describe` prints and the golden copies hold. A packaged FMU takes its description from its binary.
-    pub describe: fn() -> Description,
+    /// The model's description in one FMI version as the tools' own build of the model gives it (with the
+    /// default gain): what `describe` prints and the golden copies hold. A packaged FMU takes its description
+    /// from its binary.
+    pub describe: fn(Fmi) -> Description,
     /// Files the packager adds beside the description and the binary.
     pub extra_files: fn(&Packaging) -> anyhow::Result<Files>,
 }
 
-fn described<M: Model>() -> Description {
-    Description { model_description: model_description::<M>(), documentation: index_html::<M>(), extra: vec![] }
+fn described<M: Model>(fmi: Fmi) -> Description {
+    let (model_description, documentation) = match fmi {
+        Fmi::V2 => (model_description::<M>(), index_html::<M>()),
+        Fmi::V3 => (model_description3::<M>(), index_html3::<M>()),
+    };
+    Description { model_description, documentation, extra: vec![] }
 }
 
 fn no_extra_files(_: &Packaging) -> anyhow::Result<Files> {
@@ -106,7 +155,12 @@ pub fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("tools/ has a parent").to_path_buf()
 }
 
-/// The checked-in copy of an FMU's modelDescription.xml (with the default gain).
-pub fn golden_path(fmu: &Fmu) -> PathBuf {
-    workspace_root().join("modelDescription").join(format!("{}.xml", fmu.identifier))
+/// The checked-in copy of an FMU's modelDescription.xml in one FMI version (with the default gain).
+pub fn golden_path(fmu: &Fmu, fmi: Fmi) -> PathBuf {
+    workspace_root().join("modelDescription").join(fmi.folder()).join(format!("{}.xml", fmu.identifier))
+}
+
+/// Where `package` writes an FMU of this version below its output folder.
+pub fn fmu_path(out: &Path, fmu: &Fmu, fmi: Fmi) -> PathBuf {
+    out.join(fmi.folder()).join(format!("{}.fmu", fmu.identifier))
 }

@@ -1,6 +1,8 @@
-//! `syncfmu package`: build each model's binary in release mode and zip it into an .fmu.
+//! `syncfmu package`: build each model's binary in release mode and zip it into an .fmu of each FMI version
+//! asked for. One binary exports both APIs (fmi2* and fmi3* symbols, docs/fmi3.md), so one build serves the
+//! FMI 2.0 archive and the FMI 3.0 one.
 
-use crate::models::{workspace_root, Description, Fmu, Packaging};
+use crate::models::{fmu_path, workspace_root, Description, Fmi, Fmu, Packaging};
 use crate::platform::Platform;
 use anyhow::{bail, Context, Result};
 use std::io::Write;
@@ -50,16 +52,17 @@ fn build_binary(fmu: &Fmu, packaging: &Packaging, platform: Platform) -> Result<
     bail!("cargo built {} but reported no .{suffix} library", fmu.package)
 }
 
-/// What a built FMU binary says of itself (the `syncfmuModelDescription` and `syncfmuDocumentation`
-/// symbols of `export_fmi2!`): the XML and the page that go into the .fmu beside it, so that neither comes
-/// from a second compilation of the model.
-pub fn describe_binary(library: &Path) -> Result<Description> {
+/// What a built FMU binary says of itself in one FMI version (the `syncfmuModelDescription` and
+/// `syncfmuDocumentation` symbols of `export_fmi2!`, `syncfmuModelDescription3` and `syncfmuDocumentation3`
+/// of `export_fmi3!`): the XML and the page that go into the .fmu beside it, so that neither comes from a
+/// second compilation of the model.
+pub fn describe_binary(library: &Path, fmi: Fmi) -> Result<Description> {
     let context = || format!("asking {} for its model description", library.display());
     // SAFETY: the library is the cdylib cargo just built from this workspace's model crate; loading it runs
     // no code of ours but Rust's own initializers.
     let lib = unsafe { libloading::Library::new(library) }.with_context(context)?;
     let text = |symbol: &[u8]| -> Result<String> {
-        // SAFETY: export_fmi2! defines both symbols as `extern "C" fn() -> *const c_char`.
+        // SAFETY: export_fmi2! and export_fmi3! define these symbols as `extern "C" fn() -> *const c_char`.
         let f =
             unsafe { lib.get::<unsafe extern "C" fn() -> *const std::ffi::c_char>(symbol) }.with_context(context)?;
         // SAFETY: the function takes no arguments and returns NULL or a NUL-terminated string it keeps alive for
@@ -71,11 +74,11 @@ pub fn describe_binary(library: &Path) -> Result<Description> {
         // SAFETY: non-NULL, NUL-terminated (above).
         Ok(unsafe { std::ffi::CStr::from_ptr(ptr) }.to_str().with_context(context)?.to_owned())
     };
-    Ok(Description {
-        model_description: text(b"syncfmuModelDescription")?,
-        documentation: text(b"syncfmuDocumentation")?,
-        extra: vec![],
-    })
+    let (xml, html): (&[u8], &[u8]) = match fmi {
+        Fmi::V2 => (b"syncfmuModelDescription", b"syncfmuDocumentation"),
+        Fmi::V3 => (b"syncfmuModelDescription3", b"syncfmuDocumentation3"),
+    };
+    Ok(Description { model_description: text(xml)?, documentation: text(html)?, extra: vec![] })
 }
 
 /// An exclusive flock(2) on a file, held until dropped (closing the file releases it).
@@ -109,37 +112,62 @@ fn lock_target_dir() -> Result<Locked> {
     Locked::open(&target.join("syncfmu-package.lock"))
 }
 
-/// Writes `<out>/<identifier>.fmu` with a binary for every platform this machine can build for
-/// ([`crate::platform::installed`]) and returns its path.
-pub fn package(fmu: &Fmu, packaging: &Packaging, out: &Path) -> Result<PathBuf> {
+/// Writes `<out>/<identifier>.fmu` (FMI 2.0) and `<out>/fmi3/<identifier>.fmu` (FMI 3.0), each as `fmis`
+/// asks, with a binary for every platform this machine can build for ([`crate::platform::installed`]),
+/// and returns their paths.
+pub fn package(fmu: &Fmu, packaging: &Packaging, out: &Path, fmis: &[Fmi]) -> Result<Vec<PathBuf>> {
     static DEFAULT: std::sync::OnceLock<Vec<Platform>> = std::sync::OnceLock::new();
-    package_for(fmu, packaging, out, DEFAULT.get_or_init(crate::platform::installed))
+    package_for(fmu, packaging, out, fmis, DEFAULT.get_or_init(crate::platform::installed))
 }
 
-/// Writes `<out>/<identifier>.fmu` with a binary for each of `platforms` and returns its path. The
-/// description comes from the linux64 binary, loaded here (built even when linux64 is not shipped): every
-/// platform's binary is compiled from the same source and gain, so it carries the same description and GUID
-/// (tests/test_windows.py asks the win64 one under Wine).
-pub fn package_for(fmu: &Fmu, packaging: &Packaging, out: &Path, platforms: &[Platform]) -> Result<PathBuf> {
+/// Writes the .fmu of each of `fmis` with a binary for each of `platforms`, all from one build per
+/// platform, and returns their paths. The descriptions come from the linux64 binary, loaded here (built
+/// even when linux64 is not shipped): every platform's binary is compiled from the same source and gain,
+/// so it carries the same descriptions, GUID and token (tests/test_windows.py asks the win64 one under
+/// Wine).
+pub fn package_for(
+    fmu: &Fmu,
+    packaging: &Packaging,
+    out: &Path,
+    fmis: &[Fmi],
+    platforms: &[Platform],
+) -> Result<Vec<PathBuf>> {
     crate::platform::checked(platforms)?;
     let lock = lock_target_dir()?;
     let host = build_binary(fmu, packaging, Platform::Linux64)?;
-    let mut description = describe_binary(&host)?;
-    description.extra = (fmu.extra_files)(packaging)?;
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    let path = out.join(format!("{}.fmu", fmu.identifier));
-    let mut entries: Vec<(String, Vec<u8>)> =
-        vec![("modelDescription.xml".into(), description.model_description.into_bytes())];
+    let descriptions = fmis.iter().map(|&fmi| describe_binary(&host, fmi)).collect::<Result<Vec<_>>>()?;
+    let mut binaries = vec![];
     for &platform in platforms {
         let library =
             if platform == Platform::Linux64 { host.clone() } else { build_binary(fmu, packaging, platform)? };
-        let binary = std::fs::read(&library).with_context(|| format!("reading {}", library.display()))?;
-        entries.push((format!("binaries/{}/{}.{}", platform.folder(), fmu.identifier, platform.suffix()), binary));
+        binaries.push((platform, std::fs::read(&library).with_context(|| format!("reading {}", library.display()))?));
     }
-    entries.push(("documentation/index.html".into(), description.documentation.into_bytes()));
     drop(lock);
-    entries.extend(description.extra);
-    let file = std::fs::File::create(&path).with_context(|| format!("creating {}", path.display()))?;
+    let mut written = vec![];
+    for (&fmi, description) in fmis.iter().zip(descriptions) {
+        let mut entries: Vec<(String, Vec<u8>)> =
+            vec![("modelDescription.xml".into(), description.model_description.into_bytes())];
+        for (platform, binary) in &binaries {
+            let folder = match fmi {
+                Fmi::V2 => platform.folder(),
+                Fmi::V3 => platform.fmi3_folder(),
+            };
+            entries.push((format!("binaries/{folder}/{}.{}", fmu.identifier, platform.suffix()), binary.clone()));
+        }
+        entries.push(("documentation/index.html".into(), description.documentation.into_bytes()));
+        entries.extend((fmu.extra_files)(packaging)?);
+        let path = fmu_path(out, fmu, fmi);
+        write_archive(&path, entries)?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// Zips the entries into an .fmu at `path` (its folder made if need be).
+fn write_archive(path: &Path, entries: Vec<(String, Vec<u8>)>) -> Result<()> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let file = std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let deflated = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
@@ -154,5 +182,5 @@ pub fn package_for(fmu: &Fmu, packaging: &Packaging, out: &Path, platforms: &[Pl
         zip.write_all(&bytes)?;
     }
     zip.finish().with_context(|| format!("finishing {}", path.display()))?;
-    Ok(path)
+    Ok(())
 }

@@ -46,6 +46,14 @@ impl Platform {
         }
     }
 
+    /// FMI 3.0's name of the same folder (§2.5.1.3: architecture-os).
+    pub fn fmi3_folder(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "x86_64-linux",
+            Platform::Win64 => "x86_64-windows",
+        }
+    }
+
     pub fn suffix(self) -> &'static str {
         match self {
             Platform::Linux64 => "so",

@@ -31,9 +31,10 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Build every FMU in release mode and write DIR/<model>.fmu.
+    /// Build every FMU in release mode and write DIR/<model>.fmu (FMI 2.0) and DIR/fmi3/<model>.fmu (FMI 3.0).
     Package(package::PackageArgs),
-    /// Print each model's modelDescription.xml, or check or rewrite the golden copies in modelDescription/.
+    /// Print each model's modelDescription.xml (FMI 2.0 and 3.0), or check or rewrite the golden copies in
+    /// modelDescription/ (FMI 3.0's in modelDescription/fmi3/).
     Describe(package::DescribeArgs),
     /// Design the controller gain K by LMIs (clarabel) and check its certificate independently.
     /// Exit codes: 3 infeasible, 4 certificate check failed (nothing written in either case).

@@ -3,7 +3,7 @@
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use std::path::PathBuf;
-use syncfmu::models;
+use syncfmu::models::{self, Fmi};
 use syncfmu::platform::Platform;
 
 #[derive(Args)]
@@ -22,6 +22,18 @@ pub struct PackageArgs {
     /// passes the declared order alone (OMSimulator's --inputExtrapolation, docs/taylor-hold.md).
     #[arg(long, value_name = "P", value_parser = clap::value_parser!(u8).range(0..=fmu_controller::jet::MAX_ORDER as i64))]
     max_output_derivative_order: Option<u8>,
+    /// The FMI versions to package: 2 (OUT/<model>.fmu), 3 (OUT/fmi3/<model>.fmu) or all. One binary
+    /// exports both APIs.
+    #[arg(long, value_name = "2|3|all", default_value = "all", value_parser = versions)]
+    fmi: Versions,
+}
+
+/// The FMI versions of `--fmi`.
+#[derive(Clone)]
+struct Versions(Vec<Fmi>);
+
+fn versions(text: &str) -> Result<Versions, String> {
+    Fmi::parse_list(text).map(Versions)
 }
 
 #[derive(Args)]
@@ -32,6 +44,9 @@ pub struct DescribeArgs {
     /// Rewrite the golden copies.
     #[arg(long)]
     write: bool,
+    /// The FMI versions to describe: 2 (modelDescription/<model>.xml), 3 (modelDescription/fmi3/) or all.
+    #[arg(long, value_name = "2|3|all", default_value = "all", value_parser = versions)]
+    fmi: Versions,
 }
 
 pub fn package(args: PackageArgs) -> Result<()> {
@@ -42,30 +57,37 @@ pub fn package(args: PackageArgs) -> Result<()> {
     let platforms = args.platforms.map(|list| Platform::parse_list(&list)).transpose().context("--platforms")?;
     packaging.max_output_derivative_order = args.max_output_derivative_order.map(usize::from);
     for fmu in models::ALL {
-        let path = match &platforms {
-            Some(platforms) => syncfmu::package::package_for(fmu, &packaging, &args.out, platforms)?,
-            None => syncfmu::package::package(fmu, &packaging, &args.out)?,
+        let paths = match &platforms {
+            Some(platforms) => syncfmu::package::package_for(fmu, &packaging, &args.out, &args.fmi.0, platforms)?,
+            None => syncfmu::package::package(fmu, &packaging, &args.out, &args.fmi.0)?,
         };
-        println!("wrote {}", path.display());
+        for path in paths {
+            println!("wrote {}", path.display());
+        }
     }
     Ok(())
 }
 
-pub fn describe(DescribeArgs { check, write }: DescribeArgs) -> Result<()> {
-    for fmu in models::ALL {
-        let xml = (fmu.describe)().model_description;
-        let golden = models::golden_path(fmu);
-        if write {
-            std::fs::write(&golden, &xml).with_context(|| format!("writing {}", golden.display()))?;
-            println!("wrote {}", golden.display());
-        } else if check {
-            let old = std::fs::read_to_string(&golden).with_context(|| format!("reading {}", golden.display()))?;
-            if old != xml {
-                bail!("{} differs from the variable table: run `cargo syncfmu describe --write`", golden.display());
+pub fn describe(DescribeArgs { check, write, fmi }: DescribeArgs) -> Result<()> {
+    for fmi in fmi.0 {
+        for fmu in models::ALL {
+            let xml = (fmu.describe)(fmi).model_description;
+            let golden = models::golden_path(fmu, fmi);
+            if write {
+                if let Some(dir) = golden.parent() {
+                    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+                }
+                std::fs::write(&golden, &xml).with_context(|| format!("writing {}", golden.display()))?;
+                println!("wrote {}", golden.display());
+            } else if check {
+                let old = std::fs::read_to_string(&golden).with_context(|| format!("reading {}", golden.display()))?;
+                if old != xml {
+                    bail!("{} differs from the variable table: run `cargo syncfmu describe --write`", golden.display());
+                }
+                println!("{} is up to date", golden.display());
+            } else {
+                print!("{xml}");
             }
-            println!("{} is up to date", golden.display());
-        } else {
-            print!("{xml}");
         }
     }
     Ok(())

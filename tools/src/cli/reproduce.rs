@@ -18,7 +18,7 @@ use syncfmu::cosim::survey;
 use syncfmu::design::gain_file::GainFile;
 use syncfmu::design::paper;
 use syncfmu::design::sampled_lkf::SampledCertificate;
-use syncfmu::models::{self, Packaging};
+use syncfmu::models::{self, Fmi, Packaging};
 use syncfmu::report::taylor::{HoldRow, TaylorHold};
 use syncfmu::report::{self, plots::thin, PolicyRun, Report, RunRecord, SweepPoint};
 
@@ -133,7 +133,7 @@ fn hold_survey(out: &std::path::Path, fmus: &Fmus, s1: &Scenario, gain: &GainFil
     packaging.max_output_derivative_order = Some(1);
     for fmu in models::ALL {
         if fmu.identifier == "SyncController" {
-            syncfmu::package::package(fmu, &packaging, &oms_dir)?;
+            syncfmu::package::package(fmu, &packaging, &oms_dir, &[Fmi::V2])?;
         } else {
             let name = format!("{}.fmu", fmu.identifier);
             std::fs::create_dir_all(&oms_dir)?;
@@ -178,7 +178,7 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
     eprintln!("packaging the FMUs into {} ...", out.join("fmus").display());
     let packaging = Packaging::with_gains(&out.join("gains/default.json"))?;
     for fmu in models::ALL {
-        syncfmu::package::package(fmu, &packaging, &out.join("fmus"))?;
+        syncfmu::package::package(fmu, &packaging, &out.join("fmus"), &Fmi::ALL)?;
     }
     let fmus = Fmus::load(&out.join("fmus"))?;
     let scenarios = Scenario::all()?;
