@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="SyncController" instantiationToken="{7b75d62a-00ad-5f62-8e91-f8d4d29f5723}" description="Nonlinear state-feedback synchronization of two unified chaotic systems (Pan, Das &amp; Routh)" version="0.1.0" generationTool="syncfmu fmu-runtime 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="SyncController" instantiationToken="{fff9d91f-5a75-5b55-b730-6bbbb99804bf}" description="Nonlinear state-feedback synchronization of two unified chaotic systems (Pan, Das &amp; Routh)" version="0.1.0" generationTool="syncfmu fmu-runtime 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="SyncController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="SyncController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
@@ -8,6 +8,10 @@
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <Float64Type name="Float64 in 1" unit="1"/>
+    <Float64Type name="Float64 in s" unit="s"/>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings: the computation goes on, something is not quite right"/>
     <Category name="logStatusDiscard" description="A step that could not be completed (status Discard)"/>
@@ -35,8 +39,8 @@
     <Float64 name="e2" valueReference="14" description="Error ys - ym" causality="output" variability="continuous" initial="calculated"/>
     <Float64 name="e3" valueReference="15" description="Error zs - zm" causality="output" variability="continuous" initial="calculated"/>
     <Float64 name="e_norm" valueReference="16" description="Euclidean norm of the error" causality="output" variability="continuous" initial="calculated"/>
-    <Float64 name="alpha" valueReference="17" description="The plants' alpha (the switching law's): u's output derivatives follow the closed loop at this alpha, held over the step; u itself does not depend on it" causality="input" variability="continuous" unit="1" min="0.0" max="1.0" start="0.0"/>
-    <Float64 name="time" valueReference="18" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="alpha" valueReference="17" description="The plants' alpha (the switching law's): u's output derivatives follow the closed loop at this alpha, held over the step; u itself does not depend on it" causality="input" variability="continuous" declaredType="Float64 in 1" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="time" valueReference="18" description="Simulation time" causality="independent" variability="continuous" declaredType="Float64 in s"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="10" dependencies="0 1 2 3 4 5 6 17"/>

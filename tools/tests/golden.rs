@@ -72,7 +72,7 @@ fn elements(xml: &str, tags: &[&str]) -> Vec<(String, BTreeMap<String, String>)>
 }
 
 /// The two versions declare the same variables (name, value reference, causality, variability, initial,
-/// start, range, unit; FMI 3.0 adds `time`) and the same dependencies (FMI 2.0 by index, FMI 3.0 by value
+/// start, range, unit (FMI 3.0's through its declared type); FMI 3.0 adds `time`) and the same dependencies (FMI 2.0 by index, FMI 3.0 by value
 /// reference): the one table, twice.
 #[test]
 fn both_versions_describe_the_same_table() {
@@ -83,6 +83,16 @@ fn both_versions_describe_the_same_table() {
         let mut variables3 = elements(&three, &["Float64", "Int32", "Boolean"]);
         let time = variables3.pop().expect("time, last");
         assert_eq!(time.1["causality"], "independent", "{}", fmu.identifier);
+        // FMI 3.0's variables name their unit through a type (fmi3_xml.rs says why).
+        let units: BTreeMap<String, String> = elements(&three, &["Float64Type"])
+            .into_iter()
+            .map(|(_, a)| (a["name"].clone(), a["unit"].clone()))
+            .collect();
+        for (_, attributes) in &mut variables3 {
+            if let Some(ty) = attributes.remove("declaredType") {
+                attributes.insert("unit".into(), units[&ty].clone());
+            }
+        }
         let vr_of_index: Vec<String> = variables2
             .iter()
             .filter(|(t, _)| t == "ScalarVariable")

@@ -39,6 +39,8 @@ struct FmiModelDescription {
     co_simulation: CoSimulation,
     #[serde(rename = "UnitDefinitions", skip_serializing_if = "UnitDefinitions::is_empty")]
     units: UnitDefinitions,
+    #[serde(rename = "TypeDefinitions", skip_serializing_if = "TypeDefinitions::is_empty")]
+    types: TypeDefinitions,
     #[serde(rename = "LogCategories")]
     log_categories: LogCategories,
     #[serde(rename = "DefaultExperiment")]
@@ -116,6 +118,43 @@ struct CoSimulation {
     evaluate_discrete_states: bool,
 }
 
+/// One Float64 type per unit: a variable with a unit names its type (`declaredType`) rather than carrying
+/// `unit` itself. Both are FMI 3.0; the `fmi` crate's reader (0.8, the Rust master's importer) refuses a
+/// `unit` on a Float64 variable, and takes it on a type.
+#[derive(Serialize)]
+struct TypeDefinitions {
+    #[serde(rename = "Float64Type")]
+    types: Vec<Float64Type>,
+}
+
+impl TypeDefinitions {
+    fn is_empty(&self) -> bool {
+        self.types.is_empty()
+    }
+}
+
+#[derive(Serialize)]
+struct Float64Type {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@unit")]
+    unit: &'static str,
+}
+
+/// The name of the Float64 type of a unit.
+fn type_of(unit: &str) -> String {
+    format!("Float64 in {unit}")
+}
+
+/// The types of every unit a Float64 variable names (time's seconds included), sorted by unit.
+fn types<V: VariableSet>() -> TypeDefinitions {
+    let mut units: Vec<&'static str> =
+        V::ALL.iter().filter(|v| v.spec().ty == Type::Real).filter_map(|v| v.spec().unit).chain(["s"]).collect();
+    units.sort_unstable();
+    units.dedup();
+    TypeDefinitions { types: units.into_iter().map(|unit| Float64Type { name: type_of(unit), unit }).collect() }
+}
+
 #[derive(Serialize)]
 struct ModelVariables {
     #[serde(rename = "$value")]
@@ -153,8 +192,9 @@ struct Common {
 struct Float64 {
     #[serde(flatten)]
     common: Common,
-    #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
-    unit: Option<&'static str>,
+    /// The type of its unit (see [`TypeDefinitions`]).
+    #[serde(rename = "@declaredType", skip_serializing_if = "Option::is_none")]
+    declared_type: Option<String>,
     #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
     min: Option<String>,
     #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
@@ -224,7 +264,7 @@ fn variable<V: VariableSet>(v: V, starts: Starts<V>) -> Variable {
     match s.ty {
         Type::Real => Variable::Float64(Float64 {
             common,
-            unit: s.unit,
+            declared_type: s.unit.map(type_of),
             min: real_text(s.min),
             max: real_text(s.max),
             start: real_text(s.start),
@@ -246,7 +286,7 @@ fn time<V: VariableSet>() -> Variable {
             variability: "continuous",
             initial: None,
         },
-        unit: Some("s"),
+        declared_type: Some(type_of("s")),
         min: None,
         max: None,
         start: None,
@@ -287,6 +327,7 @@ fn document<M: Model>(token: String, starts: Starts<M::Var>) -> FmiModelDescript
             evaluate_discrete_states: false,
         },
         units,
+        types: types::<M::Var>(),
         log_categories: LogCategories::all(),
         default_experiment: DefaultExperiment::of::<M>(),
         model_variables: ModelVariables { variables },

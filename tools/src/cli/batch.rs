@@ -5,16 +5,16 @@ use anyhow::{Context, Result};
 use clap::Args;
 use std::path::PathBuf;
 use syncfmu::cosim::batch::{self, CaseFile};
-use syncfmu::cosim::master::Fmus;
+use syncfmu::cosim::fmus::Versions;
 
 #[derive(Args)]
 pub struct BatchArgs {
-    /// The case file (JSON: {"cases": [{"scenario": "s1", "comm_step": 0.02, "slave_ic": [..], ...}]}).
+    /// The case file (JSON: {"cases": [{"scenario": "s1", "comm_step": 0.02, "slave_ic": [..], "fmi": 3, ...}]}).
     cases: PathBuf,
     /// The Parquet file of the rows.
     #[arg(long, default_value = "batch.parquet")]
     out: PathBuf,
-    /// Where the packaged FMUs are.
+    /// Where the packaged FMUs are (FMI 3.0's in its fmi3/, as `package` writes them).
     #[arg(long, default_value = "dist")]
     fmus: PathBuf,
     /// Show every FMU log message, not only warnings and errors.
@@ -36,13 +36,12 @@ pub fn batch(args: BatchArgs) -> Result<()> {
         let text = serde_json::to_string(&serde_json::json!({ "cases": planned }))?;
         return std::fs::write(path, text).with_context(|| format!("writing {}", path.display()));
     }
-    // A batch of recorded runs only (the fmpy engine's) needs no FMUs.
-    let fmus = if cases.iter().any(|c| c.recorded.is_none()) { Some(Fmus::load(&args.fmus)?) } else { None };
+    // The FMUs of each version the cases run, once each; a batch of recorded runs only (the fmpy
+    // engine's) needs none.
+    let fmus = Versions::load(&args.fmus, cases.iter().filter(|c| c.recorded.is_none()).map(|c| c.fmi))?;
     let rows = cases
         .iter()
-        .map(|case| {
-            batch::run_case(fmus.as_ref(), case).with_context(|| format!("case {} (seed {})", case.id, case.seed))
-        })
+        .map(|case| batch::run_case(&fmus, case).with_context(|| format!("case {} (seed {})", case.id, case.seed)))
         .collect::<Result<Vec<_>>>()?;
     batch::write_parquet(&rows, &args.out)?;
     let synchronized = rows.iter().filter(|r| r.outcome.synchronized).count();

@@ -13,6 +13,7 @@ use syncfmu::cosim::scenario::{ms_label, Interface, Scenario};
 use syncfmu::cosim::step_policy::{StepPolicy, StepRule};
 use syncfmu::cosim::trajectory::CsvStream;
 use syncfmu::design::gain_file::GainFile;
+use syncfmu::models::Fmi;
 
 /// FMU log messages on stderr, with the instance name (the `fmi` crate logs through the `log` crate).
 struct StderrLogger {
@@ -56,7 +57,7 @@ pub struct SimulateArgs {
     /// Output folder for the CSV.
     #[arg(long, default_value = "out")]
     out: PathBuf,
-    /// Where the packaged FMUs are.
+    /// Where the packaged FMUs are (FMI 3.0's in its fmi3/, as `package` writes them).
     #[arg(long, default_value = "dist")]
     fmus: PathBuf,
     /// Show every FMU log message, not only warnings and errors.
@@ -79,6 +80,9 @@ pub struct SimulateArgs {
     /// continuously (error-controlled, rel and abs tolerance 1e-12), rows every --comm-step.
     #[arg(long, value_parser = interfaces(), default_value = "cs")]
     interface: Interface,
+    /// The FMI version of the FMUs to run: 2 (DIR/<model>.fmu) or 3 (DIR/fmi3/<model>.fmu).
+    #[arg(long, value_name = "2|3", default_value = "2", value_parser = Fmi::parse)]
+    fmi: Fmi,
 }
 
 /// `simulate`'s options that replace the scenario's values, as a batch case does ([`Overrides`]).
@@ -127,7 +131,7 @@ pub fn simulate(args: SimulateArgs) -> Result<()> {
         anyhow::bail!("--comm-step = {h} must be a positive number");
     }
     let loading = std::time::Instant::now();
-    let fmus = Fmus::load(&args.fmus)?;
+    let fmus = Fmus::load_version(&args.fmus, args.fmi)?;
     let policy = args.step_policy.unwrap_or(scenario.step_policy);
     let rule = StepRule::new(policy, h, gain.sampled_certificate.as_ref())
         .map_err(|e| anyhow::anyhow!("gain file {label}: {e}"))?;
@@ -150,8 +154,11 @@ pub fn simulate(args: SimulateArgs) -> Result<()> {
     };
     let elapsed = started.elapsed();
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
-    let suffix = if policy == StepPolicy::Fixed { String::new() } else { format!("-{}", policy.name()) };
-    let suffix = format!("{suffix}{}", args.hold_order.suffix());
+    let mut suffix = if policy == StepPolicy::Fixed { String::new() } else { format!("-{}", policy.name()) };
+    suffix.push_str(&args.hold_order.suffix());
+    if args.fmi == Fmi::V3 {
+        suffix.push_str("-fmi3");
+    }
     let csv =
         args.out.join(format!("{}-{label}-{}ms{}{suffix}.csv", scenario.id, ms_label(h), args.interface.suffix()));
     let writing = std::time::Instant::now();

@@ -2,8 +2,9 @@
 //! written as a Parquet file (docs/campaign.md).
 //!
 //! A case file is JSON: `{"cases": [{"id": 0, "seed": 1, "scenario": "s1", "gains": "default",
-//! "comm_step": 0.02, "slave_ic": [25.0, -5.0, 15.0], "law": {"seed": 1}}, ...]}`. Every field but
-//! `scenario` may be left out (the scenario's own value, or the defaults below). Each case runs through
+//! "comm_step": 0.02, "slave_ic": [25.0, -5.0, 15.0], "law": {"seed": 1}, "fmi": 3}, ...]}`. Every field but
+//! `scenario` may be left out (the scenario's own value, or the defaults below; `fmi` 2, the FMI version of
+//! the FMUs the case runs). Each case runs through
 //! [`master::run_with`], the same code as `syncfmu simulate`, with fresh instances and the case's step
 //! policy.
 //!
@@ -12,12 +13,14 @@
 //! same code, so both engines' rows have one schema and one definition of every figure.
 
 use super::case::{diverged_above, Outcome, Overrides};
+use super::fmus::Versions;
 use super::hold::Hold;
-use super::master::{self, Fmus};
+use super::master;
 use super::scenario::Scenario;
 use super::step_policy::{StepPolicy, StepRule};
 use super::trajectory::{self, Row, Trajectory, FIELDS};
 use crate::design::gain_file::GainFile;
+use crate::models::Fmi;
 use anyhow::{anyhow, bail, Context, Result};
 use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int64Type};
 use parquet::file::properties::WriterProperties;
@@ -69,6 +72,9 @@ pub struct Case {
     pub law: toml::Table,
     #[serde(default)]
     pub duration: Option<f64>,
+    /// The FMI version of the FMUs the case runs: 2 (default) or 3.
+    #[serde(default)]
+    pub fmi: Option<u8>,
     /// The case's run made by another master: its points are read, not simulated.
     #[serde(default)]
     pub recorded: Option<RecordedRun>,
@@ -140,6 +146,9 @@ impl CaseFile {
                     bail!("case file {}: field \"cases[{i}].{field}\" = {v} must be a positive number", path.display());
                 }
             }
+            if let Some(v) = case.fmi.filter(|v| Fmi::parse(&v.to_string()).is_err()) {
+                bail!("case file {}: field \"cases[{i}].fmi\" = {v} must be 2 or 3", path.display());
+            }
         }
         Ok(file)
     }
@@ -163,6 +172,8 @@ pub struct ResolvedCase<'a> {
     pub envelope_rate: f64,
     /// The law values the case replaced, as JSON (to rerun it).
     pub law_overrides: String,
+    /// The FMI version of the FMUs it runs.
+    pub fmi: Fmi,
     pub recorded: Option<&'a RecordedRun>,
 }
 
@@ -219,6 +230,7 @@ pub fn resolve(file: &CaseFile) -> Result<Vec<ResolvedCase<'_>>> {
             hold: case.hold_order,
             stop_above,
             law_overrides,
+            fmi: case.fmi.map_or(Fmi::V2, |v| Fmi::parse(&v.to_string()).expect("checked on reading")),
             recorded: case.recorded.as_ref(),
         });
     }
@@ -234,14 +246,16 @@ pub struct CaseRow<'a> {
     pub hold_order: usize,
 }
 
-/// Runs one case through the master under its step policy (or reads its recorded run). `fmus`: None when
-/// every case of the batch brings its recorded run.
-pub fn run_case<'a>(fmus: Option<&Fmus>, case: &'a ResolvedCase<'a>) -> Result<CaseRow<'a>> {
+/// Runs one case through the master under its step policy, on the FMUs of its FMI version (or reads its
+/// recorded run).
+pub fn run_case<'a>(fmus: &Versions, case: &'a ResolvedCase<'a>) -> Result<CaseRow<'a>> {
     let started = std::time::Instant::now();
     let (trajectory, wall_time_s, declared) = match case.recorded {
         Some(run) => (run.read(case.comm_step)?, run.wall_time_s, 0),
         None => {
-            let fmus = fmus.ok_or_else(|| anyhow!("case {}: no FMUs loaded to run it", case.id))?;
+            let fmus = fmus
+                .get(case.fmi)
+                .ok_or_else(|| anyhow!("case {}: no FMI {} FMUs loaded to run it", case.id, case.fmi.number()))?;
             let (scenario, k, rule, stop) = (&case.scenario, &case.gain.k, &case.rule, Some(case.stop_above));
             let t = master::run_with(fmus, scenario, k, rule, case.hold, stop)?;
             (t, started.elapsed().as_secs_f64(), fmus.declared_order())
@@ -268,6 +282,8 @@ pub struct PlannedCase {
     pub slave_ic: [f64; 3],
     /// The whole law table, the scenario's values with the case's replacements.
     pub law: toml::Table,
+    /// The FMI version of the FMUs to run.
+    pub fmi: u8,
 }
 
 impl ResolvedCase<'_> {
@@ -284,6 +300,7 @@ impl ResolvedCase<'_> {
             master_ic: self.scenario.master_ic,
             slave_ic: self.scenario.slave_ic,
             law: self.scenario.law.clone(),
+            fmi: self.fmi.number(),
         }
     }
 }
@@ -345,6 +362,7 @@ fn columns(rows: &[CaseRow]) -> Vec<(&'static str, Values)> {
         ("slave_y0", col(&|r| r.case.scenario.slave_ic[1])),
         ("slave_z0", col(&|r| r.case.scenario.slave_ic[2])),
         ("law", Text(rows.iter().map(|r| r.case.law_overrides.clone()).collect())),
+        ("fmi", Int(rows.iter().map(|r| i64::from(r.case.fmi.number())).collect())),
         ("first_below_1e3", maybe(&|r| r.outcome.first_below_1e3)),
         ("first_below_1e6", maybe(&|r| r.outcome.first_below_1e6)),
         ("final_e_norm", col(&|r| r.outcome.final_e_norm)),

@@ -5,23 +5,23 @@
 //! Dormand-Prince 5(4) of fmu-plant from one output point or time event of the law to the next. u is never
 //! held. At each time event every FMU goes through event mode, where alpha and enable take their new values.
 
-use super::master::{check, initialize, Fmus, Unit};
+use super::fmus::{Import, Set};
+use super::master::{initialize, model_exchange, Fmus, Unit};
 use super::scenario::Scenario;
+use super::slave::{ModelExchange, Slave};
 use super::trajectory::{Row, Trajectory};
 use anyhow::{anyhow, Result};
-use fmi::fmi2::instance::{Common, InstanceME, ModelExchange};
-use fmi::EventFlags;
 use fmu_plant::ode::dopri5::{self, Tolerances};
 use std::cell::RefCell;
 
 /// The tolerances of the continuous master: tight, as for the fmpy master's DOP853 (rtol = atol = 1e-12).
 pub const TOLERANCES: Tolerances = Tolerances { rel_tol: 1e-12, abs_tol: 1e-12 };
 
-struct Loop<'a> {
-    law: Unit<'a, InstanceME>,
-    master: Unit<'a, InstanceME>,
-    slave: Unit<'a, InstanceME>,
-    controller: Unit<'a, InstanceME>,
+struct Loop<'a, S> {
+    law: Unit<'a, S>,
+    master: Unit<'a, S>,
+    slave: Unit<'a, S>,
+    controller: Unit<'a, S>,
     alpha: Vec<u32>,
     enable: Vec<u32>,
     plant_alpha: Vec<u32>,
@@ -39,60 +39,54 @@ struct Evaluation {
     rates: [f64; 6],
 }
 
-impl<'a> Loop<'a> {
-    fn units(&mut self) -> [&mut Unit<'a, InstanceME>; 4] {
+impl<'a, S: ModelExchange> Loop<'a, S> {
+    fn units(&mut self) -> [&mut Unit<'a, S>; 4] {
         [&mut self.law, &mut self.master, &mut self.slave, &mut self.controller]
     }
 
     fn evaluate(&mut self, t: f64, y: &[f64; 6]) -> Result<Evaluation> {
         for unit in self.units() {
-            let who = unit.name();
-            check("fmi2SetTime", &who, unit.instance.set_time(t))?;
+            unit.instance.set_time(t)?;
         }
-        let (mut alpha, mut enable) = ([0.0], [0]);
-        check("fmi2GetReal", "law", self.law.instance.get_real(&self.alpha, &mut alpha))?;
-        check("fmi2GetBoolean", "law", self.law.instance.get_boolean(&self.enable, &mut enable))?;
-        check("fmi2SetContinuousStates", "master", self.master.instance.set_continuous_states(&y[..3]))?;
-        check("fmi2SetContinuousStates", "slave", self.slave.instance.set_continuous_states(&y[3..]))?;
-        check("fmi2SetReal", "master", self.master.instance.set_real(&self.plant_alpha, &alpha))?;
-        check("fmi2SetReal", "slave", self.slave.instance.set_real(&self.plant_alpha, &alpha))?;
+        let (mut alpha, mut enable) = ([0.0], [false]);
+        self.law.instance.get_real(&self.alpha, &mut alpha)?;
+        self.law.instance.get_boolean(&self.enable, &mut enable)?;
+        self.master.instance.set_states(&y[..3])?;
+        self.slave.instance.set_states(&y[3..])?;
+        self.master.instance.set_real(&self.plant_alpha, &alpha)?;
+        self.slave.instance.set_real(&self.plant_alpha, &alpha)?;
         let inputs = [y[0], y[1], y[2], y[3], y[4], y[5], alpha[0]];
-        check("fmi2SetReal", "controller", self.controller.instance.set_real(&self.c_states, &inputs))?;
+        self.controller.instance.set_real(&self.c_states, &inputs)?;
         let mut out = [0.0; 7];
-        check("fmi2GetReal", "controller", self.controller.instance.get_real(&self.c_out, &mut out))?;
-        check("fmi2SetReal", "slave", self.slave.instance.set_real(&self.u, &out[..3]))?;
+        self.controller.instance.get_real(&self.c_out, &mut out)?;
+        self.slave.instance.set_real(&self.u, &out[..3])?;
         let mut rates = [0.0; 6];
-        check("fmi2GetDerivatives", "master", self.master.instance.get_derivatives(&mut rates[..3]))?;
-        check("fmi2GetDerivatives", "slave", self.slave.instance.get_derivatives(&mut rates[3..]))?;
-        Ok(Evaluation { alpha: alpha[0], enable: enable[0] != 0, out, rates })
+        self.master.instance.get_derivatives(&mut rates[..3])?;
+        self.slave.instance.get_derivatives(&mut rates[3..])?;
+        Ok(Evaluation { alpha: alpha[0], enable: enable[0], out, rates })
     }
 
     /// One event iteration of every FMU at t (in event mode); the next time event, if any.
     fn event(&mut self, t: f64) -> Result<Option<f64>> {
         let mut next: Option<f64> = None;
         for unit in self.units() {
-            let who = unit.name();
-            check("fmi2SetTime", &who, unit.instance.set_time(t))?;
-            let mut flags = EventFlags::default();
-            check("fmi2NewDiscreteStates", &who, unit.instance.new_discrete_states(&mut flags))?;
-            if let Some(at) = flags.next_event_time {
+            unit.instance.set_time(t)?;
+            if let Some(at) = unit.instance.update_discrete_states()? {
                 next = Some(next.map_or(at, |n| n.min(at)));
             }
         }
-        let mut enable = [0];
-        check("fmi2GetBoolean", "law", self.law.instance.get_boolean(&self.enable, &mut enable))?;
-        check("fmi2SetBoolean", "controller", self.controller.instance.set_boolean(&self.c_enable, &enable))?;
+        let mut enable = [false];
+        self.law.instance.get_boolean(&self.enable, &mut enable)?;
+        self.controller.instance.set_boolean(&self.c_enable, &enable)?;
         for unit in self.units() {
-            let who = unit.name();
-            check("fmi2EnterContinuousTimeMode", &who, unit.instance.enter_continuous_time_mode())?;
+            unit.instance.enter_continuous_time_mode()?;
         }
         Ok(next)
     }
 
     fn enter_event_mode(&mut self) -> Result<()> {
         for unit in self.units() {
-            let who = unit.name();
-            check("fmi2EnterEventMode", &who, unit.instance.enter_event_mode())?;
+            unit.instance.enter_event_mode()?;
         }
         Ok(())
     }
@@ -101,11 +95,25 @@ impl<'a> Loop<'a> {
 /// Runs a scenario continuously with gain k, output rows every `h` (the values right after any event at
 /// that instant, as in co-simulation).
 pub fn run(fmus: &Fmus, scenario: &Scenario, k: &[f64; 3], h: f64, tol: Tolerances) -> Result<Trajectory> {
+    match fmus {
+        Fmus::Fmi2(set) => run_loop(set, scenario, k, h, tol),
+        Fmus::Fmi3(set) => run_loop(set, scenario, k, h, tol),
+    }
+}
+
+/// [`run`] in one version: the loop, written once.
+fn run_loop<I: Import>(
+    fmus: &Set<I>,
+    scenario: &Scenario,
+    k: &[f64; 3],
+    h: f64,
+    tol: Tolerances,
+) -> Result<Trajectory> {
     let n = (scenario.duration / h).round() as usize;
-    let mut law = Unit::model_exchange(&fmus.law, "law")?;
-    let mut master = Unit::model_exchange(&fmus.plant, "master")?;
-    let mut slave = Unit::model_exchange(&fmus.plant, "slave")?;
-    let mut controller = Unit::model_exchange(&fmus.controller, "controller")?;
+    let mut law = model_exchange(&fmus.law, "law")?;
+    let mut master = model_exchange(&fmus.plant, "master")?;
+    let mut slave = model_exchange(&fmus.plant, "slave")?;
+    let mut controller = model_exchange(&fmus.controller, "controller")?;
     initialize([&mut law, &mut master, &mut slave, &mut controller], scenario, k, n as f64 * h)?;
     let mut l = Loop {
         alpha: law.vrs(&["alpha"])?,
@@ -153,15 +161,14 @@ pub fn run(fmus: &Fmus, scenario: &Scenario, k: &[f64; 3], h: f64, tol: Toleranc
         });
     }
     for unit in l.units() {
-        let who = unit.name();
-        check("fmi2Terminate", &who, Common::terminate(&mut unit.instance))?;
+        unit.instance.terminate()?;
     }
     Ok(Trajectory { rows, stopped: None, comm_step: h })
 }
 
 /// y(t1) from y(t0) through the FMUs. The right-hand side cannot return an error to the integrator: a
 /// failed FMI call is kept and turns the rates into NaN, which ends the integration; it is reported then.
-fn integrate(l: &mut Loop, t0: f64, y0: [f64; 6], t1: f64, tol: Tolerances) -> Result<[f64; 6]> {
+fn integrate<S: ModelExchange>(l: &mut Loop<S>, t0: f64, y0: [f64; 6], t1: f64, tol: Tolerances) -> Result<[f64; 6]> {
     let cell = RefCell::new((l, None::<anyhow::Error>));
     let f = |t: f64, y: &[f64; 6]| -> [f64; 6] {
         let mut guard = cell.borrow_mut();

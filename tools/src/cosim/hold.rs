@@ -3,8 +3,7 @@
 //! OMSimulator's `--inputExtrapolation` passes it: the declared `maxOutputDerivativeOrder`-th derivative
 //! alone, one variable per call (its SignalDerivative), which the plant takes as u0 + u^(P) tau^P / P!.
 
-use super::instance::CsInstance;
-use super::master::check;
+use super::slave::CoSimulation;
 use anyhow::{bail, Result};
 
 /// The hold of u over a step.
@@ -112,7 +111,7 @@ impl Passing {
                 bail!("hold order {highest}: the controller declares maxOutputDerivativeOrder = {declared}");
             }
             if !interpolates {
-                bail!("hold order {highest}: the plant declares canInterpolateInputs = false");
+                bail!("hold order {highest}: the plant takes no input derivatives (canInterpolateInputs = false, as FMI 3.0 has none)");
             }
         }
         let mut passing = Passing { from: vec![], to: vec![], orders: vec![], one_per_call, values: vec![] };
@@ -129,7 +128,7 @@ impl Passing {
 
     /// Passes the derivatives at the current communication point (after u reached the slave): all in one
     /// call each way, or, OMSimulator's way, one get and one set per variable.
-    pub(super) fn pass(&mut self, controller: &mut CsInstance, slave: &mut CsInstance) -> Result<()> {
+    pub(super) fn pass<C: CoSimulation>(&mut self, controller: &mut C, slave: &mut C) -> Result<()> {
         if self.from.is_empty() {
             return Ok(());
         }
@@ -138,10 +137,8 @@ impl Passing {
             let range = start..start + chunk;
             let (from, to, orders) = (&self.from[range.clone()], &self.to[range.clone()], &self.orders[range.clone()]);
             let values = &mut self.values[range];
-            let got = controller.get_output_derivatives(from, orders, values);
-            check("fmi2GetRealOutputDerivatives", controller.name(), got)?;
-            let set = slave.set_input_derivatives(to, orders, values);
-            check("fmi2SetRealInputDerivatives", slave.name(), set)?;
+            controller.get_output_derivatives(from, orders, values)?;
+            slave.set_input_derivatives(to, orders, values)?;
         }
         Ok(())
     }

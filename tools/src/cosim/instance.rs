@@ -86,6 +86,11 @@ impl CsInstance {
         status(unsafe { self.binding.fmi2ExitInitializationMode(self.component) })
     }
 
+    pub fn terminate(&mut self) -> Outcome {
+        // SAFETY: a live component of this binding.
+        status(unsafe { self.binding.fmi2Terminate(self.component) })
+    }
+
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Outcome {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: a live component of this binding; each array is as long as the count passed.

@@ -6,10 +6,12 @@
 pub mod batch;
 pub mod case;
 pub mod continuous;
+pub mod fmus;
 pub mod hold;
 mod instance;
 pub mod master;
 pub mod scenario;
+pub mod slave;
 pub mod step_policy;
 pub mod survey;
 pub mod trajectory;
