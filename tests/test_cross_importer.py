@@ -1,8 +1,8 @@
 """Two importers, the same FMUs: the fmpy master (syncfmu.cosim) and the Rust master on the fmi crate
-(`syncfmu simulate`) run the same Gauss-Seidel step with the same step size, so every value at every
-communication point must agree. They are bit for bit equal: each FMU is deterministic, and the CSV writes
+(`syncfmu simulate`, on the FMI 2.0 and on the FMI 3.0 FMUs) run the same Gauss-Seidel step with the same
+step size, so every value at every communication point must agree. They are bit for bit equal: each FMU is
+deterministic, and the CSV writes
 shortest round-trip floats; the test allows 1e-12 (relative to the value's size) all the same."""
-
 
 import numpy as np
 import pytest
@@ -15,17 +15,21 @@ SYNCFMU = REPO / "target" / "release" / "syncfmu"
 CONFIGS = paper_runs()
 
 
-def rust_master(name, gains, h, out):
+def rust_master(name, gains, h, out, fmi=2):
     if not SYNCFMU.exists():
         pytest.fail(f"{SYNCFMU} is missing: tools/scripts/test.sh builds it with cargo test --release")
-    commands.run([SYNCFMU, "simulate", name, "--gains", gains, "--comm-step", repr(h), "--out", out, "--fmus", DIST])
-    return np.genfromtxt(out / f"{name}-{gains}-{h * 1e3:g}ms.csv", delimiter=",", names=True)
+    commands.run([SYNCFMU, "simulate", name, "--gains", gains, "--comm-step", repr(h), "--out", out, "--fmus", DIST,
+                  "--fmi", str(fmi)])
+    suffix = "-fmi3" if fmi == 3 else ""
+    return np.genfromtxt(out / f"{name}-{gains}-{h * 1e3:g}ms{suffix}.csv", delimiter=",", names=True)
 
 
+# The Rust master runs the FMI 2.0 and the FMI 3.0 FMUs (DIST/fmi3/): both against fmpy's FMI 2.0 run.
+@pytest.mark.parametrize("fmi", [2, 3], ids=["fmi2", "fmi3"])
 @pytest.mark.parametrize("gains,h", CONFIGS, ids=[f"{g}-{h * 1e3:g}ms" for g, h in CONFIGS])
 @pytest.mark.parametrize("name", all_scenarios())
-def test_fmpy_and_the_rust_master_agree(simulate, tmp_path, name, gains, h):
-    rust = rust_master(name, gains, h, tmp_path)
+def test_fmpy_and_the_rust_master_agree(simulate, tmp_path, name, gains, h, fmi):
+    rust = rust_master(name, gains, h, tmp_path, fmi)
     py = simulate(name, gains, h)
     assert len(rust) == len(py)
     assert list(rust.dtype.names) == FIELDS

@@ -79,7 +79,7 @@ impl<S: Slave> Unit<'_, S> {
         match value {
             toml::Value::Integer(i) => {
                 let Ok(i) = i32::try_from(*i) else {
-                    bail!("{}: parameter {name} = {i} does not fit a 32-bit Integer", self.name())
+                    bail!("{}: parameter {name} = {i} does not fit {}", self.name(), self.instance.integer_type())
                 };
                 self.instance.set_integer(&vr, &[i])
             }

@@ -20,6 +20,8 @@ pub fn check<T, E: std::fmt::Debug>(what: &str, name: &str, r: std::result::Resu
 /// The calls of either interface of either version.
 pub trait Slave {
     fn name(&self) -> &str;
+    /// The standard's 32-bit integer type, for the refusal of a value that does not fit it.
+    fn integer_type(&self) -> &'static str;
     /// The experiment (start 0, no tolerance, this stop time) and initialization mode.
     fn enter_initialization(&mut self, stop: f64) -> Result<()>;
     fn exit_initialization(&mut self) -> Result<()>;
@@ -67,36 +69,39 @@ fn too_many(name: &str, n: usize) -> anyhow::Error {
 }
 
 macro_rules! fmi2_slave {
-    ($instance:ty) => {
+    ($instance:ty, $calls:ident, $named:ident) => {
         impl Slave for $instance {
             fn name(&self) -> &str {
-                FmiInstance::name(self)
+                $named::name(self)
+            }
+            fn integer_type(&self) -> &'static str {
+                "an FMI 2.0 Integer (32 bits)"
             }
             fn enter_initialization(&mut self, stop: f64) -> Result<()> {
                 let who = Slave::name(self).to_string();
                 check("fmi2SetupExperiment", &who, self.setup_experiment(None, 0.0, Some(stop)))?;
-                check("fmi2EnterInitializationMode", &who, Common2::enter_initialization_mode(self)).map(|_| ())
+                check("fmi2EnterInitializationMode", &who, $calls::enter_initialization_mode(self)).map(|_| ())
             }
             fn exit_initialization(&mut self) -> Result<()> {
-                let r = Common2::exit_initialization_mode(self);
+                let r = $calls::exit_initialization_mode(self);
                 check("fmi2ExitInitializationMode", Slave::name(self), r).map(|_| ())
             }
             fn terminate(&mut self) -> Result<()> {
-                let r = Common2::terminate(self);
+                let r = $calls::terminate(self);
                 check("fmi2Terminate", Slave::name(self), r).map(|_| ())
             }
             #[inline]
             fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
-                let r = Common2::set_real(self, vrs, values);
+                let r = $calls::set_real(self, vrs, values);
                 check("fmi2SetReal", Slave::name(self), r).map(|_| ())
             }
             #[inline]
             fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<()> {
-                let r = Common2::get_real(self, vrs, values);
+                let r = $calls::get_real(self, vrs, values);
                 check("fmi2GetReal", Slave::name(self), r).map(|_| ())
             }
             fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
-                let r = Common2::set_integer(self, vrs, values);
+                let r = $calls::set_integer(self, vrs, values);
                 check("fmi2SetInteger", Slave::name(self), r).map(|_| ())
             }
             #[inline]
@@ -108,7 +113,7 @@ macro_rules! fmi2_slave {
                 for (r, &b) in raw.iter_mut().zip(values) {
                     *r = b as i32;
                 }
-                let r = Common2::set_boolean(self, vrs, &raw[..values.len()]);
+                let r = $calls::set_boolean(self, vrs, &raw[..values.len()]);
                 check("fmi2SetBoolean", Slave::name(self), r).map(|_| ())
             }
             #[inline]
@@ -117,7 +122,7 @@ macro_rules! fmi2_slave {
                     return Err(too_many(Slave::name(self), values.len()));
                 }
                 let mut raw = [0; BOOLEANS];
-                let r = Common2::get_boolean(self, vrs, &mut raw[..values.len()]);
+                let r = $calls::get_boolean(self, vrs, &mut raw[..values.len()]);
                 check("fmi2GetBoolean", Slave::name(self), r)?;
                 for (b, &r) in values.iter_mut().zip(&raw) {
                     *b = r != 0;
@@ -128,65 +133,10 @@ macro_rules! fmi2_slave {
     };
 }
 
-fmi2_slave!(Me2);
-
-impl Slave for Cs2 {
-    fn name(&self) -> &str {
-        Cs2::name(self)
-    }
-    fn enter_initialization(&mut self, stop: f64) -> Result<()> {
-        let who = Slave::name(self).to_string();
-        check("fmi2SetupExperiment", &who, self.setup_experiment(None, 0.0, Some(stop)))?;
-        check("fmi2EnterInitializationMode", &who, Cs2::enter_initialization_mode(self)).map(|_| ())
-    }
-    fn exit_initialization(&mut self) -> Result<()> {
-        let r = Cs2::exit_initialization_mode(self);
-        check("fmi2ExitInitializationMode", Slave::name(self), r).map(|_| ())
-    }
-    fn terminate(&mut self) -> Result<()> {
-        let r = Cs2::terminate(self);
-        check("fmi2Terminate", Slave::name(self), r).map(|_| ())
-    }
-    #[inline]
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
-        let r = Cs2::set_real(self, vrs, values);
-        check("fmi2SetReal", Slave::name(self), r).map(|_| ())
-    }
-    #[inline]
-    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<()> {
-        let r = Cs2::get_real(self, vrs, values);
-        check("fmi2GetReal", Slave::name(self), r).map(|_| ())
-    }
-    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
-        let r = Cs2::set_integer(self, vrs, values);
-        check("fmi2SetInteger", Slave::name(self), r).map(|_| ())
-    }
-    #[inline]
-    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<()> {
-        if values.len() > BOOLEANS {
-            return Err(too_many(Slave::name(self), values.len()));
-        }
-        let mut raw = [0; BOOLEANS];
-        for (r, &b) in raw.iter_mut().zip(values) {
-            *r = b as i32;
-        }
-        let r = Cs2::set_boolean(self, vrs, &raw[..values.len()]);
-        check("fmi2SetBoolean", Slave::name(self), r).map(|_| ())
-    }
-    #[inline]
-    fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Result<()> {
-        if values.len() > BOOLEANS {
-            return Err(too_many(Slave::name(self), values.len()));
-        }
-        let mut raw = [0; BOOLEANS];
-        let r = Cs2::get_boolean(self, vrs, &mut raw[..values.len()]);
-        check("fmi2GetBoolean", Slave::name(self), r)?;
-        for (b, &r) in values.iter_mut().zip(&raw) {
-            *b = r != 0;
-        }
-        Ok(())
-    }
-}
+// The crate's model exchange instance through its traits; instance.rs's co-simulation instance through its
+// own methods of the same names.
+fmi2_slave!(Me2, Common2, FmiInstance);
+fmi2_slave!(Cs2, Cs2, Cs2);
 
 impl CoSimulation for Cs2 {
     #[inline]
@@ -238,6 +188,9 @@ macro_rules! fmi3_slave {
         impl Slave for $instance {
             fn name(&self) -> &str {
                 FmiInstance::name(self)
+            }
+            fn integer_type(&self) -> &'static str {
+                "an FMI 3.0 Int32"
             }
             fn enter_initialization(&mut self, stop: f64) -> Result<()> {
                 let r = Common3::enter_initialization_mode(self, None, 0.0, Some(stop));
