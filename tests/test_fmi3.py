@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from fmpy.validation import validate_fmu
 
+import commands
 from conftest import DIST, REPO
 
 MODELS = ["UnifiedChaoticSystem", "SyncController", "SwitchingLaw"]
@@ -58,3 +59,21 @@ def test_simulate_fmu_runs_it_as_the_fmi2_fmu_does(identifier, fmi_type):
         assert np.array_equal(three[name], two[name]), name
     moved = [n for n in three.dtype.names[1:] if np.any(three[n].astype(float) != float(three[n][0]))]
     assert moved or all(three[n][0] != 0 for n in three.dtype.names[1:]), "the run did something"
+
+
+# S6 for 12 s: alpha and the controller switch at 5 s, the controller again at 10 s.
+@pytest.mark.parametrize("scenario,duration", [("s1", 3), ("s4_ts01", 3), ("s6", 12)])
+def test_model_exchange_through_fmi3_equals_fmi2_with_the_same_master(tmp_path, scenario, duration):
+    """The Rust continuous master (`simulate --interface me`) on both versions: one integrator, the same
+    FMUs behind two APIs, so the same rows bit for bit, the law's time events (S4's samples, S6's
+    switching of the controller) included."""
+    from test_cross_importer import SYNCFMU
+    if not SYNCFMU.exists():
+        pytest.fail(f"{SYNCFMU} is missing: tools/scripts/test.sh builds it with cargo test --release")
+    runs = {}
+    for fmi in (2, 3):
+        commands.run([SYNCFMU, "simulate", scenario, "--interface", "me", "--fmi", fmi, "--duration", duration,
+                      "--out", tmp_path, "--fmus", DIST])
+        (csv,) = [p for p in tmp_path.glob(f"{scenario}-*-me{'-fmi3' if fmi == 3 else ''}.csv")]
+        runs[fmi] = csv.read_bytes()
+    assert runs[2] == runs[3]
