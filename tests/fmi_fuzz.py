@@ -84,8 +84,9 @@ def child_main(args):
 
 
 def run_batch(fmus: Path, seed: int, calls: int, time_limit: float, mode: tuple = (), interfaces=("cs",),
-              actions: list[int] | None = None, trace: bool = False, forbid=()) -> dict:
-    """One batch in a child process: `calls` calls, or exactly the actions of these indices."""
+              actions: list[int] | None = None, trace: bool = False, forbid=(), script: str = __file__) -> dict:
+    """One batch in a child process running `script` (this file, or another fuzzer on tests/fuzz/:
+    fmi3_fuzz.py): `calls` calls, or exactly the actions of these indices."""
     with tempfile.NamedTemporaryFile(prefix="fuzz-counter-") as counter_file, \
             tempfile.NamedTemporaryFile("w", prefix="fuzz-actions-", suffix=".json") as actions_file:
         counter_file.write(bytes(16))
@@ -96,7 +97,7 @@ def run_batch(fmus: Path, seed: int, calls: int, time_limit: float, mode: tuple 
             json.dump(actions, actions_file)
             actions_file.flush()
             extra += ["--actions", actions_file.name]
-        child = subprocess.Popen([sys.executable, __file__, "--child", "--fmus", str(fmus), "--seed", str(seed),
+        child = subprocess.Popen([sys.executable, script, "--child", "--fmus", str(fmus), "--seed", str(seed),
                                   "--calls", str(calls), "--counter", counter_file.name,
                                   "--interfaces", ",".join(interfaces), *extra],
                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE)
@@ -139,14 +140,15 @@ def batch_seed(seed: int, k: int) -> int:
     return seed * 1_000_003 + k
 
 
-def fuzz(fmus: Path, calls: int, batch: int, seed: int, time_limit: float, progress=None, interfaces=("cs",)) -> dict:
+def fuzz(fmus: Path, calls: int, batch: int, seed: int, time_limit: float, progress=None, interfaces=("cs",),
+         script: str = __file__) -> dict:
     total = {"calls": 0, "batches": 0, "findings": {}, "examples": [], "statuses": {}, "per_function": {},
              "slowest_call_s": 0.0, "slowest_call": "", "seed": seed, "batch_size": batch,
              "interfaces": list(interfaces), "first_findings": []}
     started = time.monotonic()
     for k in range(math.ceil(calls / batch)):
         n = min(batch, calls - k * batch)
-        r = run_batch(fmus, batch_seed(seed, k), n, time_limit, interfaces=interfaces)
+        r = run_batch(fmus, batch_seed(seed, k), n, time_limit, interfaces=interfaces, script=script)
         total["calls"] += max(r["calls"], 0)
         total["batches"] += 1
         for key in ("findings", "statuses", "per_function"):

@@ -180,9 +180,9 @@ class Base:
         if status == DISCARD:
             # Co-simulation discards a failed step only; model exchange an evaluation its integrator's
             # trial values overflow, which happens in event and continuous-time mode only.
-            if live.interface == "cs" and name != "fmi2DoStep" or \
+            if live.interface == "cs" and name not in ("fmi2DoStep", "fmi3DoStep") or \
                     live.interface == "me" and live.phase not in ("event", "continuous", "unknown"):
-                self.finding("odd", f"{what}: fmi2Discard where none is documented")
+                self.finding("odd", f"{what}: Discard where none is documented")
         allowed = rules.allowed(live.interface, name, live.phase)
         if (name, live.phase) in self.forbid:
             allowed = False
