@@ -1,8 +1,8 @@
 """Two importers, the same FMUs: the fmpy master (syncfmu.cosim) and the Rust master on the fmi crate
 (`syncfmu simulate`, on the FMI 2.0 and on the FMI 3.0 FMUs) run the same Gauss-Seidel step with the same
 step size, so every value at every communication point must agree. They are bit for bit equal: each FMU is
-deterministic, and the CSV writes
-shortest round-trip floats; the test allows 1e-12 (relative to the value's size) all the same."""
+deterministic, and the CSV writes shortest round-trip floats; the test allows 1e-12 (relative to the value's
+size) all the same."""
 
 import numpy as np
 import pytest
