@@ -103,6 +103,11 @@ impl FmuState {
     pub fn is_null(&self) -> bool {
         self.0.is_null()
     }
+
+    /// The handle itself, for a test that hands it to another standard's functions.
+    pub fn as_ptr(&self) -> fmi2FMUstate {
+        self.0
+    }
 }
 
 /// One instance of model `M` and its log.
