@@ -403,7 +403,14 @@ class Fuzzer3(Base):
             if status == OK and not all(math.isfinite(self.out_reals[i]) for i in range(n)):
                 self.finding("non-finite", f"{name} = {list(self.out_reals[:n])} with fmi3OK")
         elif name == "fmi3GetOutputDerivatives":
-            self.call(live, name, f, c, self.vr, n, self.ints, self.out_reals, n)
+            # Orders around the declared 1..maxOutputDerivativeOrder (the controller's 6), now and then a
+            # wrong count of values.
+            for i in range(n):
+                self.ints[i] = self.rng.randint(-1, 7)
+            status = self.call(live, name, f, c, self.vr, n, self.ints, self.out_reals,
+                               n if self.rng.random() > 0.05 else n + 1)
+            if status == OK and not all(math.isfinite(self.out_reals[i]) for i in range(n)):
+                self.finding("non-finite", f"{name} = {list(self.out_reals[:n])} with fmi3OK")
         elif name.startswith("fmi3GetNumberOf") and name != "fmi3GetNumberOfVariableDependencies":
             status = self.call(live, name, f, c, C.byref(self.size) if self.rng.random() > 0.05 else None)
             expected = 3 if name.endswith("ContinuousStates") and live.model.identifier == "UnifiedChaoticSystem" else 0

@@ -1,10 +1,13 @@
 //! fmi2GetRealOutputDerivatives on the controller, through the runtime's C functions: the jet's values
-//! for every order and any order of request, zeros when off, the refusals. (The jet against an
+//! for every order and any order of request, zeros when off, the refusals; fmi3GetOutputDerivatives the
+//! same values. (The jet against an
 //! independent reference through fmpy is tests/test_taylor_hold.py.)
 
 use fmu_controller::jet::{self, MAX_ORDER};
 use fmu_controller::{gains, SyncController as C, Var};
 use fmu_runtime::fmi2::fmi2Status::*;
+use fmu_runtime::fmi3::fmi3Status::{fmi3Error, fmi3OK};
+use fmu_runtime::testing::fmi3::Harness3;
 use fmu_runtime::testing::Harness;
 
 const STATES: [u32; 6] =
@@ -103,4 +106,25 @@ fn a_non_finite_derivative_is_an_error_not_ok() {
     let (status, _) = c.get_output_derivatives(&[U[1]], &[6]);
     assert_eq!(status, fmi2Error);
     assert!(c.take_log().iter().any(|l| l.message.contains("u2, order 6") && l.message.contains("not a finite")));
+}
+
+/// FMI 3.0's fmi3GetOutputDerivatives from the same core: the jet's values bit for bit, every order, in
+/// Step Mode (FMI 3.0 has no input derivatives, so the plant's side of the hold stays FMI 2.0's).
+#[test]
+fn fmi3_gives_the_same_derivatives() {
+    let c = Harness3::<C>::co_simulation("controller");
+    c.initialize();
+    assert_eq!(c.set_float64(&STATES, &[M, S].concat()), fmi3OK);
+    assert_eq!(c.set_float64(&[Var::Alpha as u32], &[ALPHA]), fmi3OK);
+    let d = jet::control_derivatives(&gains::K, ALPHA, &M, &S);
+    for j in 1..=MAX_ORDER {
+        let (status, values) = c.get_output_derivatives(&U, &[j as i32; 3]);
+        assert_eq!(status, fmi3OK, "{:?}", c.take_log());
+        let bits: Vec<u64> = values.iter().map(|x| x.to_bits()).collect();
+        assert_eq!(bits, d[j - 1].map(f64::to_bits).to_vec(), "order {j}");
+    }
+    let (status, _) = c.get_output_derivatives(&[U[0]], &[MAX_ORDER as i32 + 1]);
+    assert_eq!(status, fmi3Error);
+    let message = c.take_log().pop().unwrap().message;
+    assert!(message.starts_with("fmi3GetOutputDerivatives: u1: order 7 is not in 1..=6"), "{message}");
 }

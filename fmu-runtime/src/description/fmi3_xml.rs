@@ -320,7 +320,7 @@ fn document<M: Model>(token: String, starts: Starts<M::Var>) -> FmiModelDescript
         co_simulation: CoSimulation {
             common: Capabilities::of::<M>(),
             variable_step: true,
-            max_output_derivative_order: 0,
+            max_output_derivative_order: M::OUTPUT_DERIVATIVES.max_order as u32,
             intermediate_update: false,
             early_return: false,
             event_mode: false,

@@ -1,7 +1,7 @@
-//! The value arrays of every standard's gets and of its directional derivative, on C pointers: value
-//! references in, values out, where the importer may pass one buffer for both (args.rs, item 5). What
-//! fmi2Get*, fmi3Get*, fmi2GetDirectionalDerivative and fmi3GetDirectionalDerivative run inside
-//! `with_instance`; the hot path of a co-simulation's gets runs through [`refs_and_values`].
+//! The value arrays of every standard's gets, directional derivative and output derivatives, on C
+//! pointers: value references in, values out, where the importer may pass one buffer for both (args.rs,
+//! item 5). What fmi2Get*, fmi3Get*, fmi2GetDirectionalDerivative, fmi3GetDirectionalDerivative,
+//! fmi2GetRealOutputDerivatives and fmi3GetOutputDerivatives run inside `with_instance`; the hot path of a co-simulation's gets runs through [`refs_and_values`].
 
 use super::args::{overlaps, slice, slice_mut};
 use crate::core::log::Sink;
@@ -89,6 +89,31 @@ pub(crate) unsafe fn directional_derivative<M: Model, S: Sink>(inst: &mut Instan
         let seed = copied_if(slice(a.seed, nk, seed_name)?, overlaps(a.seed, nk, a.sensitivity, nu));
         let sensitivity = slice_mut(a.sensitivity, nu, sensitivity_name)?;
         inst.directional_derivative(&unknowns, &knowns, &seed, sensitivity)
+    }
+}
+
+/// The output derivatives of `n` (value reference, order) pairs into `values` (FMI 2.0 §4.2.1, FMI 3.0
+/// §4.2.1: one value per pair, every variable a scalar), named `names` (value references, orders, values)
+/// in a refusal: the body of fmi2GetRealOutputDerivatives and fmi3GetOutputDerivatives. An input array
+/// that shares memory with the values is copied first, and so read as it was on entry.
+///
+/// # Safety
+/// `vr` and `orders` are input arrays and `values` an output array of `n`, as the standard's contract says.
+#[inline]
+pub(crate) unsafe fn output_derivatives<M: Model, S: Sink>(
+    inst: &mut Instance<M, S>,
+    vr: *const u32,
+    orders: *const i32,
+    values: *mut f64,
+    n: usize,
+    names: [&str; 3],
+) -> Outcome {
+    // SAFETY: as this function's contract.
+    unsafe {
+        let vrs = copied_if(slice(vr, n, names[0])?, overlaps(vr, n, values, n));
+        let orders = copied_if(slice(orders, n, names[1])?, overlaps(orders, n, values, n));
+        let out = slice_mut(values, n, names[2])?;
+        inst.get_output_derivatives(&vrs, &orders, out)
     }
 }
 

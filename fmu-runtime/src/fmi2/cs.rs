@@ -5,7 +5,8 @@ use super::call::Call;
 use super::common::with_instance;
 use super::types::*;
 use crate::core::{error, Notice};
-use crate::ffi::args::{out, slice, slice_mut};
+use crate::ffi::args::{out, slice};
+use crate::ffi::values::output_derivatives;
 use crate::model::Model;
 use std::ffi::c_int;
 
@@ -33,8 +34,8 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
 }
 
 /// # Safety
-/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component (the arrays are not
-/// written: the call is refused).
+/// [the C functions' contract](crate::fmi2#the-c-functions-contract): `c` a component; `vr` and `order`
+/// input arrays and `value` an output array, each of `n`.
 #[inline]
 pub unsafe fn get_real_output_derivatives<M: Model>(
     c: fmi2Component,
@@ -47,10 +48,7 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     // the calls below rely on.
     unsafe {
         with_instance::<M>(c, Call::GetRealOutputDerivatives, |inst| {
-            let vrs = slice(vr, n, "vr[]")?;
-            let orders = slice(order, n, "order[]")?;
-            let out = slice_mut(value, n, "value[]")?;
-            inst.get_output_derivatives(vrs, orders, out)
+            output_derivatives(inst, vr, order, value, n, ["vr[]", "order[]", "value[]"])
         })
     }
 }

@@ -1,11 +1,13 @@
 //! The functions only FMI 3.0 co-simulation has (§4.2): the step with its out-arguments, and the output
-//! derivatives this FMU does not offer (maxOutputDerivativeOrder = 0).
+//! derivatives (the controller's, of orders up to its maxOutputDerivativeOrder; FMI 3.0 has no input
+//! derivatives, so the plant takes none).
 
 use super::call::Call;
 use super::common::with_instance;
 use super::types::*;
 use crate::core::error;
 use crate::ffi::args::Writer;
+use crate::ffi::values::output_derivatives;
 use crate::model::Model;
 
 /// The out-arguments of fmi3DoStep.
@@ -49,19 +51,32 @@ pub unsafe fn do_step<M: Model>(
     }
 }
 
+/// fmi3GetOutputDerivatives: the derivatives of the outputs the model declares (the controller's u of
+/// orders 1..6 from its jet: core/time_derivatives.rs), as fmi2GetRealOutputDerivatives gives them. Every
+/// variable is a scalar: nValues must equal nValueReferences.
+///
 /// # Safety
-/// Standard fmi3GetOutputDerivatives arguments.
+/// [the C functions' contract](crate::fmi3#the-c-functions-contract): `c` a component; `vr` and `orders`
+/// input arrays of `n_vrs`, `values` an output array of `n_values`.
 #[inline]
 pub unsafe fn get_output_derivatives<M: Model>(
     c: fmi3Instance,
-    _vr: *const fmi3ValueReference,
-    _n_vrs: usize,
-    _orders: *const fmi3Int32,
-    _values: *mut fmi3Float64,
-    _n_values: usize,
+    vr: *const fmi3ValueReference,
+    n_vrs: usize,
+    orders: *const fmi3Int32,
+    values: *mut fmi3Float64,
+    n_values: usize,
 ) -> fmi3Status {
-    // SAFETY: as this function's contract.
+    // SAFETY: the caller keeps this function's `# Safety` contract, which is what the checks of ffi/ and
+    // the calls below rely on.
     unsafe {
-        with_instance::<M>(c, Call::GetOutputDerivatives, |_| Err(error("not provided: maxOutputDerivativeOrder is 0")))
+        with_instance::<M>(c, Call::GetOutputDerivatives, |inst| {
+            if n_values != n_vrs {
+                return Err(error(format!(
+                    "nValues = {n_values}, nValueReferences = {n_vrs}: every variable of this FMU is a scalar"
+                )));
+            }
+            output_derivatives(inst, vr, orders, values, n_vrs, ["valueReferences[]", "orders[]", "values[]"])
+        })
     }
 }

@@ -246,6 +246,13 @@ impl<M: Model> Harness3<M> {
         let status = unsafe { ffi::get_directional_derivative::<M>(self.instance, a) };
         (status, out)
     }
+    pub fn get_output_derivatives(&self, vrs: &[u32], orders: &[i32]) -> (fmi3Status, Vec<f64>) {
+        assert_eq!(vrs.len(), orders.len());
+        let mut out = vec![f64::NAN; vrs.len()];
+        let (v, o, n) = (vrs.as_ptr(), orders.as_ptr(), vrs.len());
+        let status = unsafe { ffi::get_output_derivatives::<M>(self.instance, v, n, o, out.as_mut_ptr(), n) };
+        (status, out)
+    }
     pub fn set_debug_logging(&self, on: bool, categories: &[&str]) -> fmi3Status {
         let owned: Vec<CString> = categories.iter().map(|c| CString::new(*c).unwrap()).collect();
         let pointers: Vec<fmi3String> = owned.iter().map(|c| c.as_ptr()).collect();
