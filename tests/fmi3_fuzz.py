@@ -32,6 +32,7 @@ from fuzz.blobs import blob_error, corrupt, variants  # noqa: E402
 from fuzz.fmi3_fmus import (ARRAYS, DISCARD, ERROR, FATAL, LOG, OK, OTHER, SIGNATURES, STATUS,  # noqa: E402,F401
                              WARNING, bind, extract, load_model)
 from fuzz.fmus import MODELS, Model  # noqa: E402
+from fuzz.states import interface_of  # noqa: E402
 
 
 
@@ -130,6 +131,9 @@ class Fuzzer3(Base):
     def free(self, live):
         self.call(live, "fmi3FreeInstance", live.lib.fmi3FreeInstance, live.component)
         self.live.remove(live)
+        # Its FMU states were freed with it (issue 24's registry): no longer the fuzzer's to restore or free.
+        mine = self.states[live.model.identifier]
+        mine[:] = [s for s in mine if s[4] is not live]
 
     def plain(self, live, name: str):
         """A call with the instance alone, its state change noted when it succeeds."""
@@ -257,10 +261,13 @@ class Fuzzer3(Base):
         if r < 0.3:
             self.ptr.value = None
             if self.call(live, "fmi3GetFMUState", lib.fmi3GetFMUState, c, C.byref(self.ptr)) == OK and self.ptr.value:
-                mine.append((self.ptr.value, live.phase, live.time, live.interface))
+                mine.append((self.ptr.value, live.phase, live.time, live.interface, live))
         elif r < 0.5 and mine:
-            p, phase, t, interface = self.rng.choice(mine)
-            if self.call(live, "fmi3SetFMUState", lib.fmi3SetFMUState, c, C.c_void_p(p)) == OK:
+            p, phase, t, interface, _ = self.rng.choice(mine)
+            # An own state of a known phase this interface can be in must restore (fuzz/states.py's oracle).
+            expect = interface_of(phase, interface) in (None, live.interface) if phase != "unknown" else None
+            if self.call(live, "fmi3SetFMUState", lib.fmi3SetFMUState, c, C.c_void_p(p), expect=expect,
+                         refused="refused-own-state") == OK:
                 # Instantiated, initialization and Terminated are both interfaces' states; the others not.
                 own = {"cs": {"stepping"}, "me": {"event", "continuous"}}
                 if phase in own.get(interface, set()) - own[live.interface]:
@@ -287,7 +294,7 @@ class Fuzzer3(Base):
             self.ptr.value = None
             if self.call(live, "fmi3DeserializeFMUState", lib.fmi3DeserializeFMUState, c, blob, len(blob),
                          C.byref(self.ptr)) == OK and self.ptr.value:
-                mine.append((self.ptr.value, "unknown", live.time, "unknown"))
+                mine.append((self.ptr.value, "unknown", live.time, "unknown", live))
         del mine[:-16]
 
     def misc(self, live):

@@ -45,7 +45,8 @@ def corrupt(rng: random.Random, blob: bytes) -> bytes:
     """A blob damaged one of the ways the campaign uses (truncated, a bit flipped, a field rewritten with
     the checksum made valid again, random bytes), or the blob itself."""
     r = rng.random()
-    if r < 0.2 or len(blob) < 48:
+    # Too short for its own layout (the fuzzers' placeholder before any blob was written): as it is.
+    if r < 0.2 or len(blob) < 48 or len(blob) < layout(blob)["derivatives"] + 4:
         return blob
     if r < 0.35:
         return blob[:rng.randrange(len(blob))]
