@@ -65,8 +65,10 @@ def test_the_restated_rules_see_a_bad_blob(models):
     model = models["UnifiedChaoticSystem"]
     guid = model.guid.encode()
     values = [v.start if v.start is not None else 0.0 for v in model.variables]
-    body = b"SYNCFMU\0" + struct.pack("<II", 1, len(guid)) + guid + bytes([3, 0, 0])  # StepComplete
+    # Format version 2: the values, then the input derivatives' count (none here), then the checksum.
+    body = b"SYNCFMU\0" + struct.pack("<II", 2, len(guid)) + guid + bytes([3, 0, 0])  # StepComplete
     body += struct.pack("<3d", 1.0, 0.0, 0.0) + struct.pack(f"<I{len(values)}d", len(values), *values)
+    body += struct.pack("<I", 0)
     good = fmi_fuzz.reseal(body + bytes(4))
     assert fmi_fuzz.blob_error(model, good) is None
     at = fmi_fuzz.layout(good)
