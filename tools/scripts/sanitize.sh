@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The C boundary under AddressSanitizer (issue 24, docs/reliability.md "The C boundary"): the runtime's
-# tests (the threaded ones, the boundary cases, the bad-input matrices) and a slice of the fuzzer
-# (tests/fmi_fuzz.py) driving the three models' FMI binaries, all built by the nightly toolchain with
+# tests (the threaded ones, the boundary cases of both FMI versions, the bad-input matrices) and a slice of
+# each fuzzer (tests/fmi_fuzz.py for FMI 2.0, tests/fmi3_fuzz.py for FMI 3.0) driving the three models' FMI
+# binaries, all built by the nightly toolchain with
 # -Zsanitizer=address, must pass with zero reports (an ASan report aborts the process, so it fails the
 # test or counts as a crash of the fuzzer).
 #
@@ -46,7 +47,8 @@ say "$nightly, target $target"
 # The runtime's tests that drive the C functions (tests/panic_strategy.rs is a compile check with the
 # host's rustc, which cannot read a sanitized build).
 cargo "+$toolchain" test --quiet -p fmu-runtime --target "$target" --lib \
-    --test threads --test boundary --test runtime --test reliability --test model_exchange --test panic_hook
+    --test threads --test boundary --test runtime --test reliability --test model_exchange --test panic_hook \
+    --test fmi3 --test fmi3_boundary
 
 say "runtime tests: $((SECONDS - start)) s"
 # The models' FMI binaries, as the packager builds them (cdylib with the exports), instrumented.
@@ -57,8 +59,10 @@ for spec in fmu-plant:UnifiedChaoticSystem fmu-controller:SyncController fmu-swi
     # With the runtime's features of the test build above, whose build of it is then used again.
     cargo "+$toolchain" rustc --quiet -p "$package" --lib --crate-type cdylib --features fmi-export,fmu-runtime/testing \
         --target "$target"
-    mkdir -p "$fmus/$model/binaries/linux64"
+    mkdir -p "$fmus/$model/binaries/linux64" "$fmus/fmi3/$model/binaries/x86_64-linux"
     cp "$CARGO_TARGET_DIR/$target/debug/lib${package//-/_}.so" "$fmus/$model/binaries/linux64/$model.so"
+    # The same binary under FMI 3.0's platform folder, for the FMI 3.0 fuzzer (docs/fmi3.md).
+    cp "$CARGO_TARGET_DIR/$target/debug/lib${package//-/_}.so" "$fmus/fmi3/$model/binaries/x86_64-linux/$model.so"
 done
 
 say "FMI binaries: $((SECONDS - start)) s"
@@ -69,25 +73,29 @@ libasan=$(gcc -print-file-name=libasan.so)
 [ -f "$libasan" ] || { say "error: gcc's libasan.so not found (Debian's gcc package ships it)"; exit 1; }
 export LD_PRELOAD="$libasan" ASAN_OPTIONS="detect_leaks=0:exitcode=86"
 python=python3
-# Each binary describes itself (as for the packager): the fuzzer reads the variables from it.
+# Each binary describes itself (as for the packager), in either version: the fuzzers read the variables from it.
 "$python" - "$fmus" <<'PY'
 import ctypes, pathlib, sys
-for so in pathlib.Path(sys.argv[1]).glob("*/binaries/linux64/*.so"):
-    describe = ctypes.CDLL(str(so)).syncfmuModelDescription
-    describe.restype = ctypes.c_char_p
-    (so.parents[2] / "modelDescription.xml").write_bytes(describe())
+for pattern, symbol in (("*/binaries/linux64/*.so", "syncfmuModelDescription"),
+                        ("fmi3/*/binaries/x86_64-linux/*.so", "syncfmuModelDescription3")):
+    for so in pathlib.Path(sys.argv[1]).glob(pattern):
+        describe = getattr(ctypes.CDLL(str(so)), symbol)
+        describe.restype = ctypes.c_char_p
+        (so.parents[2] / "modelDescription.xml").write_bytes(describe())
 PY
 calls=${FUZZ_CALLS:-20000}
 fuzz() {
-    local report=$1
-    shift
-    if ! "$python" tests/fmi_fuzz.py --fmus "$fmus" --seed 24 --time-limit 20 --json "$report" "$@" >/dev/null; then
+    local script=$1 dir=$2 report=$3
+    shift 3
+    if ! "$python" "$script" --fmus "$dir" --seed 24 --time-limit 20 --json "$report" "$@" >/dev/null; then
         say "error: the fuzzer found something under AddressSanitizer ($report):"
         "$python" -c 'import json, sys; r = json.load(open(sys.argv[1])); print(r["findings"]); print("\n".join(r["examples"]))' "$report" >&2
         exit 1
     fi
 }
-fuzz "$CARGO_TARGET_DIR/fuzz.json" --calls "$calls" --batch 10000
+fuzz tests/fmi_fuzz.py "$fmus" "$CARGO_TARGET_DIR/fuzz.json" --calls "$calls" --batch 10000
 say "fuzzer: $((SECONDS - start)) s"
-fuzz "$CARGO_TARGET_DIR/campaign.json" --campaign
-say "no report from AddressSanitizer: runtime tests, $calls fuzzed calls, the corrupted-state campaign ($((SECONDS - start)) s)"
+fuzz tests/fmi_fuzz.py "$fmus" "$CARGO_TARGET_DIR/campaign.json" --campaign
+fuzz tests/fmi3_fuzz.py "$fmus/fmi3" "$CARGO_TARGET_DIR/fuzz3.json" --calls "$calls" --batch 10000
+fuzz tests/fmi3_fuzz.py "$fmus/fmi3" "$CARGO_TARGET_DIR/campaign3.json" --campaign
+say "no report from AddressSanitizer: runtime tests, $calls fuzzed calls and the corrupted-state campaign of each FMI version ($((SECONDS - start)) s)"
