@@ -6,6 +6,7 @@
 #   tools/bench/fmu_vs_c.sh                  packages dist/ and compares it with the C peer
 #   tools/bench/fmu_vs_c.sh LABEL=DIR ...    compares the FMUs in each DIR (e.g. an older build) instead
 #   REPS=11 tools/bench/fmu_vs_c.sh          fewer repetitions (default 51; 11 for the 300-s run)
+#   ROWS=taylor tools/bench/fmu_vs_c.sh      the Taylor hold's rows instead (issue 19; tools/bench/taylor_hold.sh)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 cd "$root"

@@ -9,6 +9,9 @@
     <ScalarVariable name="xs" valueReference="3"/>
     <ScalarVariable name="ys" valueReference="4"/>
     <ScalarVariable name="zs" valueReference="5"/>
+    <ScalarVariable name="k1" valueReference="7"/>
+    <ScalarVariable name="k2" valueReference="8"/>
+    <ScalarVariable name="k3" valueReference="9"/>
     <ScalarVariable name="u1" valueReference="10"/>
     <ScalarVariable name="u2" valueReference="11"/>
     <ScalarVariable name="u3" valueReference="12"/>

@@ -5,7 +5,9 @@
  *
  * usage: master LABEL=DIR [LABEL=DIR ...]   DIR/<model>/modelDescription.xml and the binary of this platform:
  *        binaries/linux64/<model>.so, or built with MinGW binaries/win64/<model>.dll (tools/bench/wine.sh)
- * environment: REPS (repetitions, default 51), ONLY=ROW (one row, 0-based: for a profiler), CLOCK=wall (the
+ * environment: REPS (repetitions, default 51), ONLY=ROW (one row, 0-based: for a profiler), ROWS=taylor (the
+ * rows of the Taylor hold instead, issue 19: the controller's output derivatives and the plant's step with input
+ * derivatives, by order; tools/bench/taylor_hold.sh), CLOCK=wall (the
  * monotonic wall clock instead of the thread's CPU time; on Windows always: under Wine a thread's CPU time
  * advances in steps of 10 ms and more) */
 #define _GNU_SOURCE
@@ -118,22 +120,71 @@ static fmi2Component plant(const Fmu *f, int solver) {
 
 static double final_state[MAX_BUILDS][3], final_state_dp[MAX_BUILDS][3];
 
-/* ns per doStep + getReal(x, y, z) over `steps` steps of 1 ms from t = 0; NAN if not available. */
-static double plant_steps(const Fmu *f, int solver, long steps, double *state) {
+/* ns per doStep + getReal(x, y, z) over `steps` steps of 1 ms from t = 0; NAN if not available. With
+ * order >= 0 (the Taylor hold's plant step, issue 19, RK4) each step also begins with setReal(u1..u3) and, at
+ * order > 0, setRealInputDerivatives(u1..u3 at orders 1..order); NAN if the build takes no input derivatives
+ * (the C peer holds u: order 0 only). The input is a small polynomial, the same every step, so that the state
+ * stays on the attractor. */
+static double plant_steps(const Fmu *f, int solver, int order, long steps, double *state) {
     const double h = 1e-3;
-    fmi2ValueReference xyz[3] = {need(f, "x"), need(f, "y"), need(f, "z")};
-    fmi2Component c = plant(f, solver);
-    double t0, t1;
+    fmi2ValueReference xyz[3] = {need(f, "x"), need(f, "y"), need(f, "z")}, vu[3], vd[18];
+    fmi2Integer orders[18];
+    double u[3] = {0.1, -0.2, 0.3}, du[18], t0, t1;
+    fmi2Component c;
     long i;
-    if (!c) return NAN;
+    int j, k, n = 0;
+    if (order > 0 && !f->SetRealInputDerivatives) return NAN;
+    if (order >= 0) vu[0] = need(f, "u1"), vu[1] = need(f, "u2"), vu[2] = need(f, "u3");
+    for (k = 1; k <= order; k++)
+        for (j = 0; j < 3; j++, n++) vd[n] = vu[j], orders[n] = k, du[n] = u[j] / (k + 1);
+    if (!(c = plant(f, solver))) return NAN;
     t0 = now_ns();
     for (i = 0; i < steps; i++) {
+        if (order >= 0 && f->SetReal(c, vu, 3, u) != fmi2OK) die("fmi2SetReal", "failed");
+        if (n && f->SetRealInputDerivatives(c, vd, n, orders, du) != fmi2OK)
+            die("fmi2SetRealInputDerivatives", "failed");
         if (f->DoStep(c, i * h, h, fmi2True) != fmi2OK) die("fmi2DoStep", "failed");
         if (f->GetReal(c, xyz, 3, state) != fmi2OK) die("fmi2GetReal", "failed");
     }
     t1 = now_ns();
     f->FreeInstance(c);
     return (t1 - t0) / steps;
+}
+
+/* The Taylor hold's controller call (issue 19): ns per setReal(xm..zs) + getRealOutputDerivatives(u1..u3 at
+ * orders 1..order, 3 order values in one call), alpha = 1, the last call's values kept in `jet`. The gain is
+ * set to the C peer's start (the paper's, 4 decimals; the packaged default has full precision) so that the
+ * jets can be compared bit for bit. */
+static double controller_derivatives(const Fmu *f, int order, long calls, double *jet) {
+    static const char *in[6] = {"xm", "ym", "zm", "xs", "ys", "zs"};
+    fmi2ValueReference vin[6], vd[18], valpha = need(f, "alpha"), vk[3] = {need(f, "k1"), need(f, "k2"), need(f, "k3")};
+    const double k_paper[3] = {-8.3652, -40.0038, -0.2767};
+    fmi2Integer orders[18];
+    double x[6] = {1.0, 2.0, 3.0, 4.0, 5.0, 6.0}, alpha = 1.0, sink = 0.0, t0, t1;
+    fmi2Component c = instantiate(f, "controller");
+    long i;
+    int j, k, n = 0;
+    if (!f->GetRealOutputDerivatives) die(f->library, "lacks fmi2GetRealOutputDerivatives");
+    for (j = 0; j < 6; j++) vin[j] = need(f, in[j]);
+    for (k = 1; k <= order; k++)
+        for (j = 0; j < 3; j++, n++) vd[n] = need(f, j == 0 ? "u1" : j == 1 ? "u2" : "u3"), orders[n] = k;
+    ok(f->SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0), "fmi2SetupExperiment");
+    ok(f->EnterInitializationMode(c), "fmi2EnterInitializationMode");
+    ok(f->SetReal(c, &valpha, 1, &alpha), "fmi2SetReal(alpha)");
+    ok(f->SetReal(c, vk, 3, k_paper), "fmi2SetReal(k1..k3)");
+    ok(f->ExitInitializationMode(c), "fmi2ExitInitializationMode");
+    t0 = now_ns();
+    for (i = 0; i < calls; i++) {
+        x[i % 6] += 1e-6;
+        if (f->SetReal(c, vin, 6, x) != fmi2OK) die("fmi2SetReal", "failed");
+        if (f->GetRealOutputDerivatives(c, vd, n, orders, jet) != fmi2OK)
+            die("fmi2GetRealOutputDerivatives", "failed");
+        sink += jet[0];
+    }
+    t1 = now_ns();
+    f->FreeInstance(c);
+    if (!isfinite(sink)) die("controller", "derivative not finite");
+    return (t1 - t0) / calls;
 }
 
 /* ns per setReal(xm..zs) + getReal(u1..e_norm). */
@@ -181,30 +232,60 @@ static int by_value(const void *a, const void *b) {
     return (x > y) - (x < y);
 }
 
-enum { PLANT_RK4, PLANT_RK4_LONG, PLANT_DP, CONTROLLER, INSTANTIATE, N_ROWS };
+enum { PLANT_RK4, PLANT_RK4_LONG, PLANT_DP, CONTROLLER, INSTANTIATE, N_CLASSIC };
+/* The Taylor rows (ROWS=taylor): the controller's call at orders 1..6, then the plant's step at orders 0..6. */
+enum { DERIV_1 = N_CLASSIC, TAYLOR_0 = DERIV_1 + 6, N_ROWS = TAYLOR_0 + 7 };
 static const char *ROW_NAMES[N_ROWS] = {
     "plant doStep + getReal(3), RK4, h = 1 ms (2-s runs)",
     "the same over a 300-s run",
     "plant doStep + getReal(3), default Dormand-Prince, h = 1 ms (2-s runs)",
     "controller setReal(6) + getReal(7)",
     "fmi2Instantiate of the plant",
+    "controller setReal(6) + getRealOutputDerivatives(u1..u3, orders 1..1)",
+    "controller setReal(6) + getRealOutputDerivatives(u1..u3, orders 1..2)",
+    "controller setReal(6) + getRealOutputDerivatives(u1..u3, orders 1..3)",
+    "controller setReal(6) + getRealOutputDerivatives(u1..u3, orders 1..4)",
+    "controller setReal(6) + getRealOutputDerivatives(u1..u3, orders 1..5)",
+    "controller setReal(6) + getRealOutputDerivatives(u1..u3, orders 1..6)",
+    "plant setReal(u) + doStep + getReal(3), RK4, h = 1 ms, order 0 (2-s runs)",
+    "plant setReal(u) + setRealInputDerivatives(orders 1..1) + doStep + getReal(3)",
+    "plant setReal(u) + setRealInputDerivatives(orders 1..2) + doStep + getReal(3)",
+    "plant setReal(u) + setRealInputDerivatives(orders 1..3) + doStep + getReal(3)",
+    "plant setReal(u) + setRealInputDerivatives(orders 1..4) + doStep + getReal(3)",
+    "plant setReal(u) + setRealInputDerivatives(orders 1..5) + doStep + getReal(3)",
+    "plant setReal(u) + setRealInputDerivatives(orders 1..6) + doStep + getReal(3)",
 };
+
+/* The last repetition's results of the Taylor rows, for the checks after the tables. */
+static double jet_of[MAX_BUILDS][6][18], taylor_state[MAX_BUILDS][7][3];
 
 static double measure(int row, const Build *b, int index) {
     switch (row) {
-    case PLANT_RK4: return plant_steps(&b->plant, 1, 2000, final_state[index]);
-    case PLANT_RK4_LONG: { double s[3]; return plant_steps(&b->plant, 1, 300000, s); }
-    case PLANT_DP: return plant_steps(&b->plant, 0, 2000, final_state_dp[index]);
+    case PLANT_RK4: return plant_steps(&b->plant, 1, -1, 2000, final_state[index]);
+    case PLANT_RK4_LONG: { double s[3]; return plant_steps(&b->plant, 1, -1, 300000, s); }
+    case PLANT_DP: return plant_steps(&b->plant, 0, -1, 2000, final_state_dp[index]);
     case CONTROLLER: return controller_calls(&b->controller, 20000);
-    default: return instantiations(&b->plant, 100);
+    case INSTANTIATE: return instantiations(&b->plant, 100);
+    default:
+        if (row < TAYLOR_0)
+            return controller_derivatives(&b->controller, row - DERIV_1 + 1, 20000, jet_of[index][row - DERIV_1]);
+        return plant_steps(&b->plant, 1, row - TAYLOR_0, 2000, taylor_state[index][row - TAYLOR_0]);
     }
+}
+
+/* Whether a row runs: the classic rows by default, the Taylor rows with ROWS=taylor (and the controller's
+ * setReal + getReal, the call they compare with), one row with ONLY. */
+static int runs(int row, const char *only, int taylor) {
+    if (only) return atoi(only) == row;
+    return taylor ? row >= N_CLASSIC || row == CONTROLLER : row < N_CLASSIC;
 }
 
 int main(int argc, char **argv) {
     static Build builds[MAX_BUILDS];
     static double samples[MAX_BUILDS][MAX_REPS];
     int n = 0, row, rep, k, reps_short = 51, reps_long = 11;
-    const char *env = getenv("REPS"), *only = getenv("ONLY"), *clock_kind = getenv("CLOCK");
+    const char *env = getenv("REPS"), *only = getenv("ONLY"), *clock_kind = getenv("CLOCK"), *rows = getenv("ROWS");
+    int taylor = rows && strcmp(rows, "taylor") == 0;
     wall_clock = clock_kind && strcmp(clock_kind, "wall") == 0;
     if (env) reps_short = atoi(env), reps_long = reps_short < 11 ? reps_short : 11;
     if (reps_short < 1 || reps_short > MAX_REPS) die("REPS", "must be 1 to 101");
@@ -219,7 +300,7 @@ int main(int argc, char **argv) {
     if (n < 1) die("usage", "master LABEL=DIR [LABEL=DIR ...]");
     printf("| call | build | min | median | median / %s |\n|---|---|---|---|---|\n", builds[0].label);
     for (row = 0; row < N_ROWS; row++) {
-        if (only && atoi(only) != row) continue;
+        if (!runs(row, only, taylor)) continue;
         int reps = row == PLANT_RK4_LONG ? reps_long : reps_short;
         double unit = row == INSTANTIATE ? 1e3 : 1.0, reference = NAN;
         for (rep = 0; rep < reps; rep++)
@@ -248,16 +329,42 @@ int main(int argc, char **argv) {
     }
     /* The C peer and the project's RK4 do the same arithmetic in the same order: the same bits. Builds of
      * the project (an older one, this one) should agree on Dormand-Prince too. */
-    for (k = 1; k < n && (!only || atoi(only) == PLANT_RK4); k++) {
+    for (k = 1; k < n && runs(PLANT_RK4, only, taylor); k++) {
         int same = memcmp(final_state[k], final_state[0], sizeof final_state[0]) == 0;
         printf("\nRK4 state after 2 s, %s against %s: %s (x = %.17g / %.17g)", builds[k].label, builds[0].label,
                same ? "bit for bit the same" : "DIFFERENT", final_state[k][0], final_state[0][0]);
     }
-    for (k = 2; k < n && (!only || atoi(only) == PLANT_DP); k++) {
+    for (k = 2; k < n && runs(PLANT_DP, only, taylor); k++) {
         int same = memcmp(final_state_dp[k], final_state_dp[1], sizeof final_state_dp[0]) == 0;
         printf("\nDormand-Prince state after 2 s, %s against %s: %s (x = %.17g / %.17g)", builds[k].label,
                builds[1].label, same ? "bit for bit the same" : "DIFFERENT", final_state_dp[k][0],
                final_state_dp[1][0]);
+    }
+    /* The C peer's jet is the project's recursion with the same products in the same order: the same bits.
+     * Its plant holds u, so only order 0 of the Taylor step compares with it; builds of the project compare
+     * at every order. */
+    for (k = 1; k < n; k++) {
+        int p, same = 1, compared = 0;
+        for (p = 0; p < 6; p++)
+            if (runs(DERIV_1 + p, only, taylor))
+                compared = 1, same &= memcmp(jet_of[k][p], jet_of[0][p], 3 * (p + 1) * sizeof(double)) == 0;
+        if (compared)
+            printf("\nu's derivatives (last call, orders 1..6), %s against %s: %s", builds[k].label, builds[0].label,
+                   same ? "bit for bit the same" : "DIFFERENT");
+        for (p = 0; p < 7; p++) {
+            int ref = p == 0 ? 0 : 1;
+            if (p > 0 && k == 1 && runs(TAYLOR_0, only, taylor) && runs(TAYLOR_0 + p, only, taylor))
+                printf("\n%s's state after 2 s, order %d against order 0: %s (x = %.17g / %.17g)", builds[k].label, p,
+                       memcmp(taylor_state[k][p], taylor_state[k][0], sizeof taylor_state[0][0]) == 0
+                           ? "the same (the derivatives were not used)" : "different, as it should be",
+                       taylor_state[k][p][0], taylor_state[k][0][0]);
+            if (!runs(TAYLOR_0 + p, only, taylor) || k <= ref) continue;
+            printf("\nRK4 state after 2 s with input derivatives to order %d, %s against %s: %s (x = %.17g / %.17g)",
+                   p, builds[k].label, builds[ref].label,
+                   memcmp(taylor_state[k][p], taylor_state[ref][p], sizeof taylor_state[0][0]) == 0
+                       ? "bit for bit the same" : "DIFFERENT",
+                   taylor_state[k][p][0], taylor_state[ref][p][0]);
+        }
     }
     printf("\nmedians of %d repetitions (%d for the 300-s run), builds interleaved; %s binaries, clock: %s\n",
            reps_short, reps_long, FMU_PLATFORM,
