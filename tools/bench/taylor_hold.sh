@@ -3,8 +3,8 @@
 # calls"). Two parts:
 #  1. fmu_vs_c.sh's C master with ROWS=taylor: the controller's setReal(6) + fmi2GetRealOutputDerivatives of
 #     u1..u3 at orders 1..p, and the plant's RK4 step (h = 1 ms) with input derivatives of orders 1..p set before
-#     each step, against the zero-order step; beside the C peer (tools/bench/c/: its controller has the same jet,
-#     its plant holds u, order 0 only).
+#     each step, against the zero-order step; beside the C peer (tools/bench/c/: the same jet and the same
+#     polynomial step, checked bit for bit at every order).
 #  2. S1 at a 20-ms communication step, the whole `syncfmu simulate` process at --hold-order p against 0: wall
 #     and CPU (user + sys of the child, from wait4), the orders interleaved in rotating order, min and median.
 #

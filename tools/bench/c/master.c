@@ -123,20 +123,23 @@ static double final_state[MAX_BUILDS][3], final_state_dp[MAX_BUILDS][3];
 /* ns per doStep + getReal(x, y, z) over `steps` steps of 1 ms from t = 0; NAN if not available. With
  * order >= 0 (the Taylor hold's plant step, issue 19, RK4) each step also begins with setReal(u1..u3) and, at
  * order > 0, setRealInputDerivatives(u1..u3 at orders 1..order); NAN if the build takes no input derivatives
- * (the C peer holds u: order 0 only). The input is a small polynomial, the same every step, so that the state
- * stays on the attractor. */
+ * (the C peer's plant lacks it). The input is u0 (1 + tau/ms + (tau/ms)^2 + ... + (tau/ms)^order), u0 small,
+ * the same every step: every order moves the state's bits (the checks below), and the state stays on the
+ * attractor. */
 static double plant_steps(const Fmu *f, int solver, int order, long steps, double *state) {
     const double h = 1e-3;
     fmi2ValueReference xyz[3] = {need(f, "x"), need(f, "y"), need(f, "z")}, vu[3], vd[18];
     fmi2Integer orders[18];
-    double u[3] = {0.1, -0.2, 0.3}, du[18], t0, t1;
+    double u[3] = {0.1, -0.2, 0.3}, du[18], scale = 1.0, t0, t1;
     fmi2Component c;
     long i;
     int j, k, n = 0;
     if (order > 0 && !f->SetRealInputDerivatives) return NAN;
     if (order >= 0) vu[0] = need(f, "u1"), vu[1] = need(f, "u2"), vu[2] = need(f, "u3");
-    for (k = 1; k <= order; k++)
-        for (j = 0; j < 3; j++, n++) vd[n] = vu[j], orders[n] = k, du[n] = u[j] / (k + 1);
+    for (k = 1; k <= order; k++) {
+        scale *= k / h; /* k! / ms^k: u^(k) / k! = u0 / ms^k */
+        for (j = 0; j < 3; j++, n++) vd[n] = vu[j], orders[n] = k, du[n] = u[j] * scale;
+    }
     if (!(c = plant(f, solver))) return NAN;
     t0 = now_ns();
     for (i = 0; i < steps; i++) {
@@ -352,7 +355,7 @@ int main(int argc, char **argv) {
             printf("\nu's derivatives (last call, orders 1..6), %s against %s: %s", builds[k].label, builds[0].label,
                    same ? "bit for bit the same" : "DIFFERENT");
         for (p = 0; p < 7; p++) {
-            int ref = p == 0 ? 0 : 1;
+            int ref = p == 0 || builds[0].plant.SetRealInputDerivatives ? 0 : 1;
             if (p > 0 && k == 1 && runs(TAYLOR_0, only, taylor) && runs(TAYLOR_0 + p, only, taylor))
                 printf("\n%s's state after 2 s, order %d against order 0: %s (x = %.17g / %.17g)", builds[k].label, p,
                        memcmp(taylor_state[k][p], taylor_state[k][0], sizeof taylor_state[0][0]) == 0

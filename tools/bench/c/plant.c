@@ -2,7 +2,10 @@
  * of the project's plant in tools/bench/fmu_vs_c.sh. Same value references as the project's table, the same
  * right-hand side and RK4 stage sums in the same order (so both agree bit for bit), the same substep rule.
  * It checks what a careful hand-written FMU checks: the instance, the state, each value reference and type,
- * finite inputs in range, the communication point; a failed step keeps the old state. */
+ * finite inputs in range, the communication point; a failed step keeps the old state.
+ * fmi2SetRealInputDerivatives (issue 19): u1..u3's derivatives of orders 1..6 (alpha's accepted and held), for
+ * the next step only, u over it the Taylor polynomial evaluated by Horner's rule at RK4's stage times, as
+ * fmu-plant/src/ode/input.rs does (the same coefficients, the same stage times, so the same bits). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,10 +16,14 @@
 enum { ALPHA, U1, U2, U3, X0, Y0, Z0, X, Y, Z, SOLVER, REL_TOL, ABS_TOL, FIXED_STEP, N_VARS };
 enum { INSTANTIATED = 1, INIT = 2, DONE = 4, FAILED = 8, TERMINATED = 16 };
 
+#define MAX_ORDER 6
+
 typedef struct {
     double v[N_VARS];
     int state;
     double time;
+    double derivative[MAX_ORDER + 1][3]; /* derivative[j][i]: u_i^(j) at the next step's start */
+    int order;                           /* the highest order set for the next step, 0: u held */
 } Plant;
 
 static const double START[N_VARS] = {0, 0, 0, 0, 15, 20, 10, 0, 0, 0, 1, 1e-11, 1e-12, 1e-3};
@@ -35,6 +42,34 @@ static inline void rk4(double a, const double *u, double *x, double h) {
     rhs(a, s, u, k2);
     for (i = 0; i < 3; i++) s[i] = x[i] + h * (0.5 * k2[i]);
     rhs(a, s, u, k3);
+    for (i = 0; i < 3; i++) s[i] = x[i] + h * (1.0 * k3[i]);
+    rhs(a, s, u, k4);
+    for (i = 0; i < 3; i++)
+        x[i] = x[i] + h * ((((1.0 / 6.0) * k1[i] + (1.0 / 3.0) * k2[i]) + (1.0 / 3.0) * k3[i]) + (1.0 / 6.0) * k4[i]);
+}
+
+/* u(t_k + tau) by Horner's rule over coefficient[0..order]. */
+static inline void horner(const double (*coefficient)[3], int order, double tau, double *u) {
+    int i, j;
+    for (i = 0; i < 3; i++) {
+        u[i] = coefficient[order][i];
+        for (j = order - 1; j >= 0; j--) u[i] = u[i] * tau + coefficient[j][i];
+    }
+}
+
+/* RK4 with u the polynomial, over [ti, ti + h] of the step that starts at t. */
+static inline void rk4_taylor(double a, const double (*coefficient)[3], int order, double t, double ti, double *x,
+                              double h) {
+    double k1[3], k2[3], k3[3], k4[3], s[3], u[3];
+    int i;
+    horner(coefficient, order, ti - t, u);
+    rhs(a, x, u, k1);
+    horner(coefficient, order, (ti + h / 2.0) - t, u);
+    for (i = 0; i < 3; i++) s[i] = x[i] + h * (0.5 * k1[i]);
+    rhs(a, s, u, k2);
+    for (i = 0; i < 3; i++) s[i] = x[i] + h * (0.5 * k2[i]);
+    rhs(a, s, u, k3);
+    horner(coefficient, order, (ti + h) - t, u);
     for (i = 0; i < 3; i++) s[i] = x[i] + h * (1.0 * k3[i]);
     rhs(a, s, u, k4);
     for (i = 0; i < 3; i++)
@@ -122,9 +157,25 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_pr
     substep = p->v[FIXED_STEP];
     n = substeps(t, t1, substep);
     memcpy(x, &p->v[X], sizeof x);
-    for (i = 0; i < n; i++) {
-        double ti = t + (double)i * substep;
-        rk4(p->v[ALPHA], &p->v[U1], x, i + 1 == n ? t1 - ti : substep);
+    if (p->order > 0) {
+        /* coefficient j = u^(j) / j!, the factorial built as input.rs builds it */
+        double coefficient[MAX_ORDER + 1][3], factorial = 1.0;
+        int j, k;
+        memcpy(coefficient[0], &p->v[U1], sizeof coefficient[0]);
+        for (j = 1; j <= p->order; j++) {
+            factorial *= j;
+            for (k = 0; k < 3; k++) coefficient[j][k] = p->derivative[j][k] / factorial;
+        }
+        for (i = 0; i < n; i++) {
+            double ti = t + (double)i * substep;
+            rk4_taylor(p->v[ALPHA], (const double (*)[3])coefficient, p->order, t, ti, x,
+                       i + 1 == n ? t1 - ti : substep);
+        }
+    } else {
+        for (i = 0; i < n; i++) {
+            double ti = t + (double)i * substep;
+            rk4(p->v[ALPHA], &p->v[U1], x, i + 1 == n ? t1 - ti : substep);
+        }
     }
     if (!(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]))) {
         p->state = FAILED;
@@ -132,5 +183,24 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_pr
     }
     memcpy(&p->v[X], x, sizeof x);
     p->time = t1;
+    memset(p->derivative, 0, sizeof p->derivative), p->order = 0; /* for this step only */
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                                       const fmi2Integer order[], const fmi2Real value[]) {
+    Plant *p = c;
+    size_t i;
+    if (!p || !(p->state & (INSTANTIATED | INIT | DONE))) return fmi2Error;
+    if (n && (!vr || !order || !value)) return fmi2Error;
+    for (i = 0; i < n; i++)
+        if (!(vr[i] == ALPHA || (vr[i] >= U1 && vr[i] <= U3)) || order[i] < 1 || order[i] > MAX_ORDER
+            || !isfinite(value[i]))
+            return fmi2Error;
+    for (i = 0; i < n; i++) {
+        if (vr[i] == ALPHA) continue; /* held over the step */
+        p->derivative[order[i]][vr[i] - U1] = value[i];
+        p->order = order[i] > p->order ? order[i] : p->order;
+    }
     return fmi2OK;
 }
