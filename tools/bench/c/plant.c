@@ -84,6 +84,25 @@ static long substeps(double t0, double t1, double substep) {
     return n < 1.0 ? 1 : (long)n;
 }
 
+/* The step's substeps with u the polynomial of the derivatives set: out of line, so that the held step
+ * (fmu_vs_c.sh's rows) compiles as it did before the C peer took input derivatives. */
+static __attribute__((noinline)) void taylor_substeps(const Plant *p, double t, double t1, long n, double substep,
+                                                      double *x) {
+    /* coefficient j = u^(j) / j!, the factorial built as input.rs builds it */
+    double coefficient[MAX_ORDER + 1][3], factorial = 1.0;
+    long i;
+    int j, k;
+    memcpy(coefficient[0], &p->v[U1], sizeof coefficient[0]);
+    for (j = 1; j <= p->order; j++) {
+        factorial *= j;
+        for (k = 0; k < 3; k++) coefficient[j][k] = p->derivative[j][k] / factorial;
+    }
+    for (i = 0; i < n; i++) {
+        double ti = t + (double)i * substep;
+        rk4_taylor(p->v[ALPHA], (const double (*)[3])coefficient, p->order, t, ti, x, i + 1 == n ? t1 - ti : substep);
+    }
+}
+
 fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, fmi2String resources,
                               const fmi2CallbackFunctions *functions, fmi2Boolean visible, fmi2Boolean logging) {
     (void)resources, (void)visible, (void)logging;
@@ -158,19 +177,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_pr
     n = substeps(t, t1, substep);
     memcpy(x, &p->v[X], sizeof x);
     if (p->order > 0) {
-        /* coefficient j = u^(j) / j!, the factorial built as input.rs builds it */
-        double coefficient[MAX_ORDER + 1][3], factorial = 1.0;
-        int j, k;
-        memcpy(coefficient[0], &p->v[U1], sizeof coefficient[0]);
-        for (j = 1; j <= p->order; j++) {
-            factorial *= j;
-            for (k = 0; k < 3; k++) coefficient[j][k] = p->derivative[j][k] / factorial;
-        }
-        for (i = 0; i < n; i++) {
-            double ti = t + (double)i * substep;
-            rk4_taylor(p->v[ALPHA], (const double (*)[3])coefficient, p->order, t, ti, x,
-                       i + 1 == n ? t1 - ti : substep);
-        }
+        taylor_substeps(p, t, t1, n, substep, x);
     } else {
         for (i = 0; i < n; i++) {
             double ti = t + (double)i * substep;
@@ -183,7 +190,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_pr
     }
     memcpy(&p->v[X], x, sizeof x);
     p->time = t1;
-    memset(p->derivative, 0, sizeof p->derivative), p->order = 0; /* for this step only */
+    if (p->order) memset(p->derivative, 0, sizeof p->derivative), p->order = 0; /* for this step only */
     return fmi2OK;
 }
 
