@@ -6,7 +6,8 @@
 #     each step, against the zero-order step; beside the C peer (tools/bench/c/: the same jet and the same
 #     polynomial step, checked bit for bit at every order).
 #  2. S1 at a 20-ms communication step, the whole `syncfmu simulate` process at --hold-order p against 0: wall
-#     and CPU (user + sys of the child, from wait4), the orders interleaved in rotating order, min and median.
+#     and CPU (user + sys of the child, from wait4), the orders interleaved in rotating order, min and median;
+#     each order's CSV checked to be the same bits in every repetition.
 #
 #   tools/bench/taylor_hold.sh          builds syncfmu, packages dist/ (linux64) and runs both parts
 #   REPS=21 RUNS=7 tools/bench/taylor_hold.sh     repetitions of part 1 (default 51) and of part 2 (default 31)
@@ -22,10 +23,11 @@ ROWS=taylor tools/bench/fmu_vs_c.sh project=dist
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 RUNS=${RUNS:-31} ORDERS=${ORDERS:-0 1 4 6} python3 - "$out" <<'PY'
-import os, statistics, subprocess, sys, time
+import glob, hashlib, os, statistics, subprocess, sys, time
 
 out, runs = sys.argv[1], int(os.environ["RUNS"])
 orders = [int(p) for p in os.environ["ORDERS"].split()]
+csv = {}  # each order's CSV, the same bits in every repetition
 wall = {p: [] for p in orders}
 cpu = {p: [] for p in orders}
 for rep in range(runs):
@@ -42,6 +44,11 @@ for rep in range(runs):
         if child.returncode != 0:
             sys.exit(f"{' '.join(command)} failed ({child.returncode}):\n{error}")
         cpu[p].append(usage.ru_utime + usage.ru_stime)
+        (written,) = glob.glob(f"{out}/*.csv")  # removed after each run: the only one
+        digest = hashlib.sha256(open(written, "rb").read()).hexdigest()
+        if csv.setdefault(p, digest) != digest:
+            sys.exit(f"{' '.join(command)}: {written} differs from the first repetition's")
+        os.remove(written)
 ms = lambda x: f"{1e3 * x:.1f}"
 print(f"\n| S1, 20 ms, whole `syncfmu simulate` | wall min | wall median | CPU min | CPU median | wall / order 0 | CPU / order 0 |")
 print("|---|---|---|---|---|---|---|")
@@ -50,5 +57,6 @@ for p in orders:
     w, c = statistics.median(wall[p]), statistics.median(cpu[p])
     print(f"| --hold-order {p} | {ms(min(wall[p]))} ms | {ms(w)} ms | {ms(min(cpu[p]))} ms | {ms(c)} ms "
           f"| {w / w0:.2f}x | {c / c0:.2f}x |")
-print(f"medians of {runs} processes per order, orders interleaved; CPU = user + sys of the child (wait4)")
+print(f"medians of {runs} processes per order, orders interleaved; CPU = user + sys of the child (wait4); "
+      f"each order's CSV the same bits in every repetition, {len(set(csv.values()))} different CSVs for {len(orders)} orders")
 PY
