@@ -1,17 +1,18 @@
 """syncfmu: co-simulate the syncfmu FMUs with fmpy.
 
-The FMUs (UnifiedChaoticSystem, SyncController, SwitchingLaw: `cargo syncfmu package`) are FMI 2.0 FMUs with
-both interfaces; this package is the four-FMU master that runs the paper's scenarios through them, bit for
-bit as the Rust master (`syncfmu simulate`) does:
+The FMUs (UnifiedChaoticSystem, SyncController, SwitchingLaw: `cargo syncfmu package`) are FMI 2.0 and FMI 3.0
+FMUs with both interfaces (`load_fmus(folder, fmi=3)` for FMI 3.0's); this package is the four-FMU master that
+runs the paper's scenarios through them, bit for bit as the Rust master (`syncfmu simulate`) does:
 
     import syncfmu
     fmus = syncfmu.load_fmus("dist")
     result = syncfmu.run(fmus, syncfmu.load_scenario("s1"), gains="default")   # numpy structured array
     result["e_norm"][-1]                                                          # the final ||e||
 
-Modules: cosim (the masters: co-simulation and model exchange), scenarios (the scenario and gain files the
-Rust side reads), fmus (extracting and instantiating the FMUs), step_policy (fixed, certified, adaptive),
-ssp (an SSP 1.0 archive as a scenario), campaign (Monte-Carlo campaigns on Dask; the `campaign` extra)."""
+Modules: cosim (the masters: co-simulation and model exchange), calls (their repeated calls in either FMI
+version's words), scenarios (the scenario and gain files the Rust side reads), fmus (extracting and
+instantiating the FMUs), step_policy (fixed, certified, adaptive), ssp (an SSP 1.0 archive as a scenario),
+campaign (Monte-Carlo campaigns on Dask; the `campaign` extra)."""
 
 from importlib.metadata import PackageNotFoundError, version
 

@@ -13,16 +13,22 @@ is the one held over [t_k, t_k + h]).
 model exchange, one ODE for the master's and the slave's states, the law and the controller evaluated
 through the FMUs inside its right-hand side, integrated by scipy's solve_ivp (DOP853, tight tolerances)
 from one time event of the law to the next; u is never held. Rows are then output points every
-`comm_step`, with the values right after any event at that instant."""
+`comm_step`, with the values right after any event at that instant.
+
+Either master runs FMI 2.0 or FMI 3.0 FMUs (`load_fmus(..., fmi=3)`), each instance in the words of the
+version its description declares (syncfmu.calls), the same loop on the same numbers: a run through FMI 3.0
+equals the FMI 2.0 run bit for bit (docs/fmi3.md). FMI 3.0 has no input derivatives, so a Taylor hold
+(`hold_order` above 0) needs the FMI 2.0 FMUs."""
 
 from collections.abc import Sequence
-from ctypes import Array, c_double, c_int, c_uint
+from ctypes import c_double, c_int, c_uint
 from typing import Any
 
 import numpy as np
 from fmpy.fmi1 import FMICallException
 from scipy.integrate import solve_ivp
 
+from .calls import Port, States, stepper, time_setter
 from .fmus import Extracted, Instance
 from .scenarios import Scenario, load_gains, load_scenario
 from .step_policy import StepRule
@@ -56,6 +62,9 @@ class _Derivatives:
         if orders and orders[-1] > declared:
             raise ValueError(f"hold order {orders[-1]}: the controller declares maxOutputDerivativeOrder = "
                              f"{declared}")
+        if orders and 3 in (controller.fmi, slave.fmi):
+            raise ValueError(f"hold order {orders[-1]}: the plant takes no input derivatives (FMI 3.0 has none): "
+                             "a Taylor hold needs the FMI 2.0 FMUs")
         pairs = [(controller.vr[u], slave.vr[u], j) for j in orders for u in ("u1", "u2", "u3")]
         calls = [pairs[i:i + 1] for i in range(len(pairs))] if alone else [pairs] if pairs else []
         self.controller, self.slave = controller.fmu, slave.fmu
@@ -68,37 +77,14 @@ class _Derivatives:
             self.slave.fmi2SetRealInputDerivatives(self.slave.component, target, n, order, values)
 
 
-class _Port:
-    """Preallocated value-reference and value arrays for one repeated get or set."""
-
-    def __init__(self, instance: Instance, names: list[str], ctype: type[c_double] | type[c_int]):
-        self.fmu = instance.fmu
-        self.vr = (c_uint * len(names))(*[instance.vr[n] for n in names])
-        self.values: Array[Any] = (ctype * len(names))()
-        self.n = len(names)
-
-
-def _get_real(p: _Port) -> Array[Any]:
-    p.fmu.fmi2GetReal(p.fmu.component, p.vr, p.n, p.values)
-    return p.values
-
-
-def _set_real(p: _Port, values: Sequence[float] | np.ndarray) -> None:
-    for i, v in enumerate(values):
-        p.values[i] = v
-    p.fmu.fmi2SetReal(p.fmu.component, p.vr, p.n, p.values)
-
-
-def _loop_ports(law: Instance, master: Instance, slave: Instance, controller: Instance) -> tuple[_Port, ...]:
+def _loop_ports(law: Instance, master: Instance, slave: Instance, controller: Instance) -> tuple[Port, ...]:
     """The variables the closed loop passes between the four FMUs, the same for both interfaces: the law's
     alpha and enable, the controller's inputs (both plants' states and alpha) and outputs, the slave's u and
     both plants' alpha."""
-    return (_Port(law, ["alpha"], c_double), _Port(law, ["enable"], c_int),
-            _Port(controller, ["xm", "ym", "zm", "xs", "ys", "zs", "alpha"], c_double),
-            _Port(controller, ["enable"], c_int),
-            _Port(controller, ["u1", "u2", "u3", "e1", "e2", "e3", "e_norm"], c_double),
-            _Port(slave, ["u1", "u2", "u3"], c_double), _Port(master, ["alpha"], c_double),
-            _Port(slave, ["alpha"], c_double))
+    return (Port(law, ["alpha"]), Port(law, ["enable"], boolean=True),
+            Port(controller, ["xm", "ym", "zm", "xs", "ys", "zs", "alpha"]), Port(controller, ["enable"], boolean=True),
+            Port(controller, ["u1", "u2", "u3", "e1", "e2", "e3", "e_norm"]), Port(slave, ["u1", "u2", "u3"]),
+            Port(master, ["alpha"]), Port(slave, ["alpha"]))
 
 
 def _start(fmus: FMUs, scenario: Scenario, k: Sequence[float], stop: float, interface: str
@@ -116,8 +102,7 @@ def _start(fmus: FMUs, scenario: Scenario, k: Sequence[float], stop: float, inte
     controller = Instance(fmus["SyncController"], "controller", interface=interface)
     everyone = [law, master, slave, controller]
     for fmu in everyone:
-        fmu.fmu.setupExperiment(startTime=0.0, stopTime=stop)
-        fmu.fmu.enterInitializationMode()
+        fmu.enter_initialization(stop)
     law.set(scenario["law"])
     master.set(dict(zip(["x0", "y0", "z0"], map(float, scenario["master_ic"]))) | scenario.get("master_parameters", {}))
     slave.set(dict(zip(["x0", "y0", "z0"], map(float, scenario["slave_ic"]))) | scenario.get("slave_parameters", {}))
@@ -147,11 +132,12 @@ def run(fmus: FMUs, scenario: Scenario | str, gains: Gains = None, comm_step: fl
     """Co-simulates a scenario; returns one row per communication point, a numpy structured array of dtype
     RESULT (the columns FIELDS; times in s).
 
-    `fmus`: the extracted FMUs by model identifier (`load_fmus`), or None for the scenario's own (an SSP
-    archive's). `scenario`: a Scenario (`load_scenario`), or what `load_scenario` takes ("s1", a TOML or
-    .ssp path). `gains`: a gain file's name ("paper", "default") or path, K as three numbers, or None for
-    the scenario's own. `comm_step` (s) and `duration` (s) replace the scenario's. A run whose step fails
-    (a diverging loop makes the slave's state overflow: fmi2Discard) ends there: the rows up to it are
+    `fmus`: the extracted FMUs by model identifier (`load_fmus`: FMI 2.0's, or with `fmi=3` FMI 3.0's, each
+    run in its own version's calls), or None for the scenario's own (an SSP archive's). `scenario`: a
+    Scenario (`load_scenario`), or what `load_scenario` takes ("s1", a TOML or .ssp path). `gains`: a gain
+    file's name ("paper", "default") or path, K as three numbers, or None for the scenario's own.
+    `comm_step` (s) and `duration` (s) replace the scenario's. A run whose step fails (a diverging loop
+    makes the slave's state overflow: fmi2Discard or fmi3Discard) ends there: the rows up to it are
     returned.
 
     `interface="me"`: the continuous master (run_continuous), `rtol` and `atol` its tolerances (unused by
@@ -164,7 +150,7 @@ def run(fmus: FMUs, scenario: Scenario | str, gains: Gains = None, comm_step: fl
     of orders 1..p at each point from the controller (fmi2GetRealOutputDerivatives) to the slave
     (fmi2SetRealInputDerivatives), which integrates u's Taylor polynomial over the step (docs/taylor-hold.md);
     "omsimulator" passes the controller's declared maxOutputDerivativeOrder-th derivative alone, as
-    OMSimulator's --inputExtrapolation does.
+    OMSimulator's --inputExtrapolation does. Either needs the FMI 2.0 FMUs (FMI 3.0 has no input derivatives).
 
     Raises ScenarioError or GainError naming the file and the field, ValueError for a bad step policy."""
     if isinstance(scenario, str):
@@ -186,24 +172,23 @@ def run(fmus: FMUs, scenario: Scenario | str, gains: Gains = None, comm_step: fl
 
     (law_alpha, law_enable, controller_states, controller_enable, controller_out, slave_u, master_alpha,
      slave_alpha) = _loop_ports(law, master, slave, controller)
-    master_out = _Port(master, ["x", "y", "z"], c_double)
-    slave_out = _Port(slave, ["x", "y", "z"], c_double)
+    master_out = Port(master, ["x", "y", "z"])
+    slave_out = Port(slave, ["x", "y", "z"])
     derivatives = _Derivatives(controller, slave, hold_order)
+    steps = [(f, stepper(f)) for f in everyone]
 
     rows: list[tuple[float, ...]] = []
     i, t = 0, 0.0
     while True:
         if fixed:
             t = i * h
-        alpha = _get_real(law_alpha)[0]
-        law.fmu.fmi2GetBoolean(law.fmu.component, law_enable.vr, 1, law_enable.values)
-        enable = law_enable.values[0]
-        m = list(_get_real(master_out))
-        s = list(_get_real(slave_out))
-        _set_real(controller_states, m + s + [alpha])
-        controller_enable.values[0] = enable
-        controller.fmu.fmi2SetBoolean(controller.fmu.component, controller_enable.vr, 1, controller_enable.values)
-        y = list(_get_real(controller_out))
+        alpha = law_alpha.get()[0]
+        enable = law_enable.get()[0]
+        m = list(master_out.get())
+        s = list(slave_out.get())
+        controller_states.set(m + s + [alpha])
+        controller_enable.set([enable])
+        y = list(controller_out.get())
         rows.append((t, alpha, float(enable != 0), *m, *s, *y))
         if (fixed and i == n) or (not fixed and t >= stop * (1.0 - 1e-12)):
             break
@@ -214,13 +199,13 @@ def run(fmus: FMUs, scenario: Scenario | str, gains: Gains = None, comm_step: fl
                 stopped["diverged"] = (t, y[6])
             break
         # The slave's u over [t, t + step): held at its value at t (zero-order hold), or its Taylor polynomial.
-        _set_real(slave_u, y[:3])
+        slave_u.set(y[:3])
         derivatives.passing()
-        _set_real(master_alpha, [alpha])
-        _set_real(slave_alpha, [alpha])
+        master_alpha.set([alpha])
+        slave_alpha.set([alpha])
         try:
-            for fmu in everyone:
-                fmu.fmu.fmi2DoStep(fmu.fmu.component, t, step, 1)
+            for fmu, do_step in steps:  # noqa: B007 (the instance whose step failed is named below)
+                do_step(t, step)
         except FMICallException as e:
             if stopped is not None:
                 stopped["failed"] = (fmu.fmu.instanceName, t, e)
@@ -252,8 +237,8 @@ def run_continuous(fmus: FMUs, scenario: Scenario, gains: Gains = None, output_s
 
     (law_alpha, law_enable, controller_states, controller_enable, controller_out, slave_u, master_alpha,
      slave_alpha) = _loop_ports(law, master, slave, controller)
-    x = {p: (c_double * 3)() for p in (master, slave)}
-    dx = {p: (c_double * 3)() for p in (master, slave)}
+    states = {p: States(p, 3) for p in (master, slave)}
+    clocks = [time_setter(f) for f in everyone]
 
     def event(t: float) -> float:
         """One event iteration of every FMU at t (they are in event mode); the law's next time event."""
@@ -261,33 +246,27 @@ def run_continuous(fmus: FMUs, scenario: Scenario, gains: Gains = None, output_s
             f.fmu.setTime(t)
         next_time = np.inf
         for f in everyone:
-            *_, defined, next_event = f.fmu.newDiscreteStates()
+            *_, defined, next_event = (f.fmu.updateDiscreteStates if f.fmi == 3 else f.fmu.newDiscreteStates)()
             if defined:
                 next_time = min(next_time, next_event)
-        law.fmu.fmi2GetBoolean(law.fmu.component, law_enable.vr, 1, law_enable.values)
-        controller_enable.values[0] = law_enable.values[0]
-        controller.fmu.fmi2SetBoolean(controller.fmu.component, controller_enable.vr, 1, controller_enable.values)
+        controller_enable.set([law_enable.get()[0]])
         for f in everyone:
             f.fmu.enterContinuousTimeMode()
         return next_time
 
     def loop(t: float, y: np.ndarray) -> tuple[float, list[float], list[float]]:
         """The loop through the FMUs at (t, y): the controller's outputs and both plants' derivatives."""
-        for f in everyone:
-            f.fmu.fmi2SetTime(f.fmu.component, t)
-        alpha = _get_real(law_alpha)[0]
-        for plant, part in ((master, y[:3]), (slave, y[3:])):
-            for i in range(3):
-                x[plant][i] = part[i]
-            plant.fmu.fmi2SetContinuousStates(plant.fmu.component, x[plant], 3)
-        _set_real(master_alpha, [alpha])
-        _set_real(slave_alpha, [alpha])
-        _set_real(controller_states, [*y, alpha])
-        out = list(_get_real(controller_out))
-        _set_real(slave_u, out[:3])
-        for plant in (master, slave):
-            plant.fmu.fmi2GetDerivatives(plant.fmu.component, dx[plant], 3)
-        return alpha, out, list(dx[master]) + list(dx[slave])
+        for set_time in clocks:
+            set_time(t)
+        alpha = law_alpha.get()[0]
+        states[master].set_states(y[:3])
+        states[slave].set_states(y[3:])
+        master_alpha.set([alpha])
+        slave_alpha.set([alpha])
+        controller_states.set([*y, alpha])
+        out = list(controller_out.get())
+        slave_u.set(out[:3])
+        return alpha, out, states[master].derivatives() + states[slave].derivatives()
 
     out = np.zeros(n + 1, dtype=RESULT)
     rows = out.view(np.float64).reshape(n + 1, len(FIELDS))
@@ -305,12 +284,14 @@ def run_continuous(fmus: FMUs, scenario: Scenario, gains: Gains = None, output_s
         end = min(next_event, duration)
         inside = np.flatnonzero((grid >= t - tolerance) & (grid < end - tolerance))
         if end > t:
-            # The output points of this stretch, and its end: the state the next event starts from.
+            # The output points of this stretch, and its end: the state the next event starts from. A point
+            # within the tolerance below the stretch's start (an event time the law computes as 3 * 0.1,
+            # 0.30000000000000004, and the grid's 0.3) is the state at the start, recorded at its own time.
             sol = solve_ivp(lambda t, y: loop(t, y)[2], (t, end), y, method="DOP853", rtol=rtol, atol=atol, max_step=h,
-                            t_eval=np.r_[grid[inside], end])
+                            t_eval=np.r_[np.maximum(grid[inside], t), end])
             if not sol.success:
                 raise RuntimeError(f"solve_ivp failed at t = {sol.t[-1]}: {sol.message}")
-            record(inside, sol.t[:-1], sol.y.T[:-1])
+            record(inside, grid[inside], sol.y.T[:-1])
             y = sol.y[:, -1]
         t = end
         if next_event <= t + tolerance:  # an event at the last output point too: rows are right-continuous

@@ -22,8 +22,8 @@ import tempfile
 import time
 from typing import Any
 
+from ..fmus import FOLDERS, Extracted
 from ..fmus import MODELS as FMU_NAMES
-from ..fmus import Extracted
 
 
 def read_fmus(folder: pathlib.Path) -> dict[str, bytes]:
@@ -33,12 +33,17 @@ def read_fmus(folder: pathlib.Path) -> dict[str, bytes]:
         if not path.is_file():
             raise FileNotFoundError(f"{path} is missing: run `cargo syncfmu package --out {folder}` first")
         fmus[name] = path.read_bytes()
+    # FMI 3.0's archives too where `package` wrote them (FOLDER/fmi3/): the cases with fmi = 3 run them.
+    for name in FMU_NAMES:
+        path = pathlib.Path(folder) / FOLDERS[3] / f"{name}.fmu"
+        if path.is_file():
+            fmus[f"{FOLDERS[3]}/{name}"] = path.read_bytes()
     return fmus
 
 
 def fmus_digest(fmus: dict[str, bytes]) -> str:
     h = hashlib.sha256()
-    for name in FMU_NAMES:
+    for name in [*FMU_NAMES, *sorted(set(fmus) - set(FMU_NAMES))]:
         h.update(name.encode())
         h.update(fmus[name])
     return h.hexdigest()[:16]
@@ -49,10 +54,11 @@ def unpack_fmus(fmus: dict[str, bytes]) -> pathlib.Path:
     workers of one machine never see half a file)."""
     folder = pathlib.Path(tempfile.gettempdir()) / f"syncfmu-campaign-fmus-{fmus_digest(fmus)}"
     folder.mkdir(exist_ok=True)
-    for name in FMU_NAMES:
+    for name in fmus:
         target = folder / f"{name}.fmu"
         if not target.exists():
-            fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{name}.")
+            target.parent.mkdir(exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.stem}.")
             with os.fdopen(fd, "wb") as f:
                 f.write(fmus[name])
             os.replace(tmp, target)
@@ -91,9 +97,11 @@ def run_batch(cases: list[dict[str, Any]], syncfmu: str, fmus: dict[str, bytes] 
 _extracted: dict[str, dict[str, Extracted]] = {}
 
 
-def _fmpy_fmus(folder: pathlib.Path) -> dict[str, Extracted]:
-    """The FMUs of `folder` extracted once per machine into a folder named by their hash (staged aside and
-    renamed, so concurrent workers never see half of it), read once per worker process."""
+def _fmpy_fmus(folder: pathlib.Path, fmi: int = 2) -> dict[str, Extracted]:
+    """The FMUs of `folder` (of FMI version `fmi`: FMI 3.0's in its fmi3/, as `syncfmu batch` reads them)
+    extracted once per machine into a folder named by their hash (staged aside and renamed, so concurrent
+    workers never see half of it), read once per worker process."""
+    folder = folder / FOLDERS[fmi]
     key = str(folder.resolve())
     if key not in _extracted:
         from fmpy import extract
@@ -127,11 +135,11 @@ def _rust_exp3(x: float) -> str:
     return f"{mantissa}e{int(exponent)}"
 
 
-# The FMI 2.0 statuses by number, as the `fmi` crate names a failed call's status (its Fmi2Error).
+# The FMI statuses by number, as the `fmi` crate names a failed call's status (its Fmi2Error, Fmi3Error).
 FMI2_STATUS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
 
 
-def _stopped_text(stopped: dict[str, Any]) -> str | None:
+def _stopped_text(stopped: dict[str, Any], fmi: int = 2) -> str | None:
     """Why the run stopped early, in the Rust master's words (tools/src/cosim/master.rs: run_with)."""
     if "diverged" in stopped:
         t, e_norm = stopped["diverged"]
@@ -139,7 +147,7 @@ def _stopped_text(stopped: dict[str, Any]) -> str | None:
     if "failed" in stopped:
         name, t, error = stopped["failed"]
         status = FMI2_STATUS[error.status] if error.status in range(len(FMI2_STATUS)) else error
-        return f"{name}: fmi2DoStep at t = {_rust_display(t)} failed: {status}"
+        return f"{name}: fmi{fmi}DoStep at t = {_rust_display(t)} failed: {status}"
     return None
 
 
@@ -155,9 +163,11 @@ def _run_in_fmpy(cases: list[dict[str, Any]], syncfmu: str, folder: pathlib.Path
     plan_file = tmp / "plan.json"
     _batch(syncfmu, cases, folder, tmp, "--plan", str(plan_file))
     planned = json.loads(plan_file.read_text())["cases"]
-    fmus = _fmpy_fmus(folder)
     recorded = []
     for case, plan in zip(cases, planned):
+        # The FMI version the case runs (the plan's `fmi`; a plan without one is FMI 2.0's).
+        fmi = int(plan.get("fmi", 2))
+        fmus = _fmpy_fmus(folder, fmi)
         scenario = scenarios.load_scenario(plan["scenario"])
         scenario["master_ic"], scenario["slave_ic"], scenario["law"] = plan["master_ic"], plan["slave_ic"], plan["law"]
         stopped: dict[str, Any] = {}
@@ -168,6 +178,6 @@ def _run_in_fmpy(cases: list[dict[str, Any]], syncfmu: str, folder: pathlib.Path
         wall = time.perf_counter() - started
         path = tmp / f"case{plan['id']}.f64"
         np.ascontiguousarray(points).view(np.float64).astype("<f8").tofile(path)
-        recorded.append({**case, "recorded": {"points": str(path), "stopped": _stopped_text(stopped),
+        recorded.append({**case, "recorded": {"points": str(path), "stopped": _stopped_text(stopped, fmi),
                                               "wall_time_s": wall}})
     return recorded
