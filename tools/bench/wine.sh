@@ -13,7 +13,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cflags=(-O3 -std=c99 -Wall -Wextra -Werror -I "$headers" -I tools/c-master)
 mingw=x86_64-w64-mingw32-gcc
-gcc "${cflags[@]}" tools/bench/c/master.c tools/c-master/fmu.c -o "$work/master" -ldl -lm
+gcc "${cflags[@]}" tools/bench/c/master.c tools/bench/c/fmu3.c tools/bench/c/calls3.c tools/c-master/fmu.c -o "$work/master" -ldl -lm
 "$mingw" "${cflags[@]}" -D__USE_MINGW_ANSI_STDIO=1 tools/bench/c/master.c tools/c-master/fmu.c -o "$work/master.exe"
 "$mingw" -O2 -shared -o "$work/bcryptprimitives.dll" tools/c-master/bcryptprimitives.{c,def} -lbcrypt
 for model in UnifiedChaoticSystem:plant SyncController:controller; do

@@ -27,8 +27,7 @@ char *fmu_read_file(const char *path, long *size) {
     return text;
 }
 
-/* The attribute `attr="..."` of the element starting at `p` (before its '>'), copied into out. */
-static int attribute(const char *p, const char *attr, char *out, size_t size) {
+int fmu_attribute(const char *p, const char *attr, char *out, size_t size) {
     char key[64];
     const char *end = strchr(p, '>'), *at, *close;
     snprintf(key, sizeof key, " %s=\"", attr);
@@ -82,7 +81,7 @@ int fmu_load(Fmu *f, const char *dir, const char *identifier, char *error, size_
     snprintf(f->identifier, sizeof f->identifier, "%s", identifier);
     snprintf(path, sizeof path, "%s/%s/modelDescription.xml", dir, identifier);
     if (!(xml = fmu_read_file(path, &length))) return fail(error, size, "cannot read", path);
-    if (!(p = strstr(xml, "<fmiModelDescription")) || !attribute(p, "guid", f->guid, sizeof f->guid)) {
+    if (!(p = strstr(xml, "<fmiModelDescription")) || !fmu_attribute(p, "guid", f->guid, sizeof f->guid)) {
         free(xml);
         return fail(error, size, "no guid in", path);
     }
@@ -90,8 +89,8 @@ int fmu_load(Fmu *f, const char *dir, const char *identifier, char *error, size_
         FmuVariable *v = &f->vars[f->n_vars++];
         char number[32];
         const char *kind = strchr(p + 1, '<');
-        if (!attribute(p, "name", v->name, sizeof v->name) || !attribute(p, "valueReference", number, sizeof number)
-            || !kind) {
+        if (!fmu_attribute(p, "name", v->name, sizeof v->name)
+            || !fmu_attribute(p, "valueReference", number, sizeof number) || !kind) {
             free(xml);
             return fail(error, size, "a ScalarVariable without name, valueReference or type in", path);
         }

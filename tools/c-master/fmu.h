@@ -61,6 +61,10 @@ int fmu_load(Fmu *f, const char *dir, const char *identifier, char *error, size_
 /* The variable of that name, NULL if none. */
 const FmuVariable *fmu_variable(const Fmu *f, const char *name);
 
+/* The attribute `attr="..."` of the XML element starting at `p` (before its '>'), copied into out; 0 if it
+ * has none (or it does not fit). */
+int fmu_attribute(const char *p, const char *attr, char *out, size_t size);
+
 /* A whole file, NUL-terminated (NULL if unreadable); *size gets its length. */
 char *fmu_read_file(const char *path, long *size);
 

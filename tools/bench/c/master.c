@@ -1,10 +1,13 @@
 /* The side-by-side benchmark master: loads the hand-written C FMUs (the yardstick) and one or more builds
  * of the project's packaged FMUs (extracted), and times the same calls on each, interleaved: in every
  * repetition each build runs once, in rotating order. Prints min and median ns per call and the ratio of
- * medians to the first build (the C peer). Run: tools/bench/fmu_vs_c.sh (results: BENCHMARKS.md).
+ * medians to the first build (the C peer). Run: tools/bench/fmu_vs_c.sh (results: BENCHMARKS.md). A build
+ * whose descriptions say fmiVersion 3.0 (DIST/fmi3/) is timed through FMI 3.0's functions (fmu3.c): the
+ * same calls in FMI 3.0's words (fmi3DoStep, fmi3GetFloat64, fmi3SetFloat64, fmi3InstantiateCoSimulation).
  *
  * usage: master LABEL=DIR [LABEL=DIR ...]   DIR/<model>/modelDescription.xml and the binary of this platform:
- *        binaries/linux64/<model>.so, or built with MinGW binaries/win64/<model>.dll (tools/bench/wine.sh)
+ *        binaries/linux64/<model>.so, or built with MinGW binaries/win64/<model>.dll (tools/bench/wine.sh);
+ *        FMI 3.0: binaries/x86_64-linux/<model>.so (the Taylor rows: n/a, FMI 3.0 has no input derivatives)
  * environment: REPS (repetitions, default 51), ONLY=ROW (one row, 0-based: for a profiler), ROWS=taylor (the
  * rows of the Taylor hold instead, issue 19: the controller's output derivatives and the plant's step with input
  * derivatives, by order; tools/bench/taylor_hold.sh), CLOCK=wall (the
@@ -21,6 +24,9 @@
 #include <windows.h>
 #endif
 #include "fmu.h"
+#ifndef _WIN32
+#include "fmu3.h"
+#endif
 
 #define MAX_BUILDS 8
 #define MAX_REPS 101
@@ -28,6 +34,10 @@
 typedef struct {
     const char *label;
     Fmu plant, controller;
+#ifndef _WIN32
+    int fmi3; /* timed through FMI 3.0's functions: plant3 and controller3 */
+    Fmu3 plant3, controller3;
+#endif
 } Build;
 
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
@@ -243,7 +253,7 @@ static const char *ROW_NAMES[N_ROWS] = {
     "the same over a 300-s run",
     "plant doStep + getReal(3), default Dormand-Prince, h = 1 ms (2-s runs)",
     "controller setReal(6) + getReal(7)",
-    "fmi2Instantiate of the plant",
+    "fmi2Instantiate (FMI 3.0: fmi3InstantiateCoSimulation) of the plant",
     "controller setReal(6) + getRealOutputDerivatives(u1..u3, orders 1..1)",
     "controller setReal(6) + getRealOutputDerivatives(u1..u3, orders 1..2)",
     "controller setReal(6) + getRealOutputDerivatives(u1..u3, orders 1..3)",
@@ -262,7 +272,24 @@ static const char *ROW_NAMES[N_ROWS] = {
 /* The last repetition's results of the Taylor rows, for the checks after the tables. */
 static double jet_of[MAX_BUILDS][6][18], taylor_state[MAX_BUILDS][7][3];
 
+#ifndef _WIN32
+/* The same rows through FMI 3.0 (calls3.c). */
+static double measure3(int row, const Build *b, int index) {
+    switch (row) {
+    case PLANT_RK4: return plant_steps3(&b->plant3, 1, 2000, final_state[index]);
+    case PLANT_RK4_LONG: { double s[3]; return plant_steps3(&b->plant3, 1, 300000, s); }
+    case PLANT_DP: return plant_steps3(&b->plant3, 0, 2000, final_state_dp[index]);
+    case CONTROLLER: return controller_calls3(&b->controller3, 20000);
+    case INSTANTIATE: return instantiations3(&b->plant3, 100);
+    default: return NAN; /* the Taylor rows: FMI 3.0 has no input derivatives */
+    }
+}
+#endif
+
 static double measure(int row, const Build *b, int index) {
+#ifndef _WIN32
+    if (b->fmi3) return measure3(row, b, index);
+#endif
     switch (row) {
     case PLANT_RK4: return plant_steps(&b->plant, 1, -1, 2000, final_state[index]);
     case PLANT_RK4_LONG: { double s[3]; return plant_steps(&b->plant, 1, -1, 300000, s); }
@@ -290,6 +317,9 @@ int main(int argc, char **argv) {
     const char *env = getenv("REPS"), *only = getenv("ONLY"), *clock_kind = getenv("CLOCK"), *rows = getenv("ROWS");
     int taylor = rows && strcmp(rows, "taylor") == 0;
     wall_clock = clock_kind && strcmp(clock_kind, "wall") == 0;
+#ifndef _WIN32
+    fmu3_clock = now_ns;
+#endif
     if (env) reps_short = atoi(env), reps_long = reps_short < 11 ? reps_short : 11;
     if (reps_short < 1 || reps_short > MAX_REPS) die("REPS", "must be 1 to 101");
     for (k = 1; k < argc && n < MAX_BUILDS; k++, n++) {
@@ -297,6 +327,13 @@ int main(int argc, char **argv) {
         if (!eq) die("usage", "master LABEL=DIR [LABEL=DIR ...]");
         *eq = 0;
         builds[n].label = argv[k];
+#ifndef _WIN32
+        if ((builds[n].fmi3 = fmu3_is_fmi3(eq + 1, "UnifiedChaoticSystem"))) {
+            load3(&builds[n].plant3, eq + 1, "UnifiedChaoticSystem");
+            load3(&builds[n].controller3, eq + 1, "SyncController");
+            continue;
+        }
+#endif
         load(&builds[n].plant, eq + 1, "UnifiedChaoticSystem");
         load(&builds[n].controller, eq + 1, "SyncController");
     }
