@@ -40,11 +40,10 @@ class Port:
         self._get()
         return self.values
 
-    def set(self, values: Sequence[float] | np.ndarray | None = None) -> None:
-        """Sets the variables to `values`, or (None) to what the port's array holds."""
-        if values is not None:
-            for i, v in enumerate(values):
-                self.values[i] = v
+    def set(self, values: Sequence[float] | np.ndarray) -> None:
+        """Sets the variables to `values`."""
+        for i, v in enumerate(values):
+            self.values[i] = v
         self._set()
 
 
