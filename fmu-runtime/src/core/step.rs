@@ -55,7 +55,7 @@ impl<M: Model, S: Sink> Instance<M, S> {
         if !M::STEP_WRITES_ONLY_ON_SUCCESS {
             self.saved.copy_calculated_from(&self.values);
         }
-        let outcome = if M::INPUT_DERIVATIVES.any() {
+        let outcome = if M::INPUT_DERIVATIVES.any() && self.input_derivatives.any_set() {
             M::do_step_with_derivatives(&mut self.values, t, h, &self.input_derivatives)
         } else {
             M::do_step(&mut self.values, t, h)

@@ -58,17 +58,28 @@ impl<V: VariableSet> Derivatives<V> {
 
 /// The input derivatives set for the next communication step: `value(v, j)` is d^j v / dt^j at the step's
 /// start for each input v of the model's declaration and j = 1..=max_order, 0 where none was set.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct InputDerivatives<V: 'static> {
     declared: Derivatives<V>,
     /// Row i holds the orders 1..=max_order of `declared.variables[i]`.
     values: Vec<f64>,
+    /// Whether any slot may be nonzero: false lets the held step, every step of a master that passes no
+    /// derivatives, skip reading and clearing them (a scan and a clear of 24 slots cost the plant's RK4 step
+    /// about 14 ns, 20%: BENCHMARKS.md, "The Taylor hold's calls").
+    set: bool,
+}
+
+/// Equal when they hold the same derivatives (`set` is a shortcut, not part of the value).
+impl<V: VariableSet> PartialEq for InputDerivatives<V> {
+    fn eq(&self, other: &Self) -> bool {
+        self.declared == other.declared && self.values == other.values
+    }
 }
 
 impl<V: VariableSet> InputDerivatives<V> {
     /// None set: every derivative 0.
     pub fn none(declared: Derivatives<V>) -> Self {
-        InputDerivatives { declared, values: vec![0.0; declared.max_order * declared.variables.len()] }
+        InputDerivatives { declared, values: vec![0.0; declared.max_order * declared.variables.len()], set: false }
     }
 
     pub fn declared(&self) -> Derivatives<V> {
@@ -101,18 +112,28 @@ impl<V: VariableSet> InputDerivatives<V> {
     /// Whether every derivative is 0 (the next step holds every input).
     #[inline]
     pub fn all_zero(&self) -> bool {
-        self.values.iter().all(|&d| d == 0.0)
+        !self.set || self.values.iter().all(|&d| d == 0.0)
+    }
+
+    /// Whether a derivative was set since the last clear (or came from a snapshot): false means all 0.
+    #[inline]
+    pub fn any_set(&self) -> bool {
+        self.set
     }
 
     /// All back to 0.
     #[inline]
     pub fn clear(&mut self) {
-        self.values.fill(0.0);
+        if self.set {
+            self.values.fill(0.0);
+            self.set = false;
+        }
     }
 
     /// Sets one derivative of a declared variable and order (the caller checked both).
     pub(crate) fn set(&mut self, position: usize, order: usize, value: f64) {
         self.values[position * self.declared.max_order + order - 1] = value;
+        self.set = true;
     }
 
     /// Every slot, in row order (a snapshot's byte format).
@@ -122,8 +143,11 @@ impl<V: VariableSet> InputDerivatives<V> {
 
     /// From the slots of [`InputDerivatives::as_slice`]; None if there are not as many as declared.
     pub fn from_slice(declared: Derivatives<V>, values: &[f64]) -> Option<Self> {
-        (values.len() == declared.max_order * declared.variables.len())
-            .then(|| InputDerivatives { declared, values: values.to_vec() })
+        (values.len() == declared.max_order * declared.variables.len()).then(|| InputDerivatives {
+            declared,
+            values: values.to_vec(),
+            set: values.iter().any(|&d| d != 0.0),
+        })
     }
 }
 
