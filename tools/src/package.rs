@@ -134,12 +134,14 @@ pub fn package_for(
 ) -> Result<Vec<PathBuf>> {
     crate::platform::checked(platforms)?;
     let lock = lock_target_dir()?;
-    let host = build_binary(fmu, packaging, Platform::Linux64)?;
+    let (host, others) = build_side_by_side(fmu, packaging, platforms)?;
     let descriptions = fmis.iter().map(|&fmi| describe_binary(&host, fmi)).collect::<Result<Vec<_>>>()?;
     let mut binaries = vec![];
     for &platform in platforms {
-        let library =
-            if platform == Platform::Linux64 { host.clone() } else { build_binary(fmu, packaging, platform)? };
+        let library = match platform {
+            Platform::Linux64 => host.clone(),
+            _ => others.iter().find(|(p, _)| *p == platform).map(|(_, built)| built.clone()).expect("built above"),
+        };
         binaries.push((platform, std::fs::read(&library).with_context(|| format!("reading {}", library.display()))?));
     }
     drop(lock);
@@ -161,6 +163,33 @@ pub fn package_for(
         written.push(path);
     }
     Ok(written)
+}
+
+/// The linux64 binary and every other platform's, built at once: each platform has a target directory of
+/// its own (and cargo's lock on it), and one build alone leaves a core idle for much of its time (a chain of
+/// small crates, the standard library's build for win64, the final link). Side by side, a cold `syncfmu
+/// package` of the three models took 264 s instead of 304 s on 2 cores (BENCHMARKS.md, issue 22).
+fn build_side_by_side(
+    fmu: &Fmu,
+    packaging: &Packaging,
+    platforms: &[Platform],
+) -> Result<(PathBuf, Vec<(Platform, PathBuf)>)> {
+    std::thread::scope(|scope| {
+        let others: Vec<_> = (platforms.iter().copied().filter(|&p| p != Platform::Linux64))
+            .map(|p| (p, scope.spawn(move || build_binary(fmu, packaging, p))))
+            .collect();
+        let host = build_binary(fmu, packaging, Platform::Linux64);
+        // Every build is waited for before an error is returned: none is left running behind the lock.
+        let others = others
+            .into_iter()
+            .map(|(p, build)| {
+                let built =
+                    build.join().unwrap_or_else(|_| bail!("building {} for {} panicked", fmu.package, p.folder()));
+                built.map(|library| (p, library))
+            })
+            .collect::<Vec<_>>();
+        Ok((host?, others.into_iter().collect::<Result<_>>()?))
+    })
 }
 
 /// Zips the entries into an .fmu at `path` (its folder made if need be).
