@@ -55,23 +55,38 @@ pub struct ReproduceArgs {
 }
 
 /// The small built-in campaign on Dask (syncfmu.campaign, docs/campaign.md) with this run's FMUs and this
-/// binary: Ok(its summary) or Err(why it did not run). Its page is DIR/campaign/report.html.
-fn small_campaign(out: &std::path::Path) -> std::result::Result<String, String> {
+/// binary, started as a child process as soon as the FMUs are packaged: it then runs beside the Rust
+/// master's runs, which use one core. A thread collects its output as it comes (a full pipe would stall
+/// it); [`finish_campaign`] waits for it. Its page is DIR/campaign/report.html.
+fn start_campaign(out: &std::path::Path) -> std::result::Result<CampaignRun, String> {
     let root = models::workspace_root();
     let python = root.join(".venv/bin/python");
     if !python.exists() {
         return Err(format!("{} is missing: run tools/scripts/setup.sh", python.display()));
     }
     let exe = std::env::current_exe().map_err(|e| format!("the syncfmu binary's path: {e}"))?;
-    let done = std::process::Command::new(&python)
+    let child = std::process::Command::new(&python)
         .args(["-m", "syncfmu.campaign", "reproduce", "--quiet", "--out"])
         .arg(out.join("campaign"))
         .arg("--fmus")
         .arg(out.join("fmus"))
         .arg("--syncfmu")
         .arg(exe)
-        .output()
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
         .map_err(|e| format!("starting {}: {e}", python.display()))?;
+    Ok(std::thread::spawn(move || child.wait_with_output()))
+}
+
+type CampaignRun = std::thread::JoinHandle<std::io::Result<std::process::Output>>;
+
+/// The started campaign's summary line, or why it failed (its stderr).
+fn finish_campaign(run: CampaignRun) -> std::result::Result<String, String> {
+    let done = run
+        .join()
+        .map_err(|_| "the thread waiting for python -m syncfmu.campaign panicked".to_string())?
+        .map_err(|e| format!("waiting for python -m syncfmu.campaign: {e}"))?;
     let stdout = String::from_utf8_lossy(&done.stdout);
     if !done.status.success() {
         return Err(format!(
@@ -125,6 +140,49 @@ fn designed_gains(out: &std::path::Path) -> Result<Vec<(String, GainFile)>> {
     Ok(gains)
 }
 
+/// Each stage's wall time, listed on stderr at the end: where reproduce's time goes (BENCHMARKS.md).
+#[derive(Default)]
+struct Stages {
+    current: Option<(String, std::time::Instant)>,
+    done: Vec<(String, f64)>,
+    /// While the progress bar draws, a stage's start is not printed (it would break the bar's line).
+    quiet: bool,
+}
+
+impl Stages {
+    /// Ends the current stage and starts `what`, saying so on stderr.
+    fn start(&mut self, what: impl Into<String>) {
+        self.end();
+        let what = what.into();
+        if !self.quiet {
+            eprintln!("{what} ...");
+        }
+        self.current = Some((what, std::time::Instant::now()));
+    }
+
+    fn quiet(&mut self) {
+        self.quiet = true;
+    }
+
+    fn loud(&mut self) {
+        self.quiet = false;
+    }
+
+    fn end(&mut self) {
+        if let Some((what, since)) = self.current.take() {
+            self.done.push((what, since.elapsed().as_secs_f64()));
+        }
+    }
+
+    fn print(mut self) {
+        self.end();
+        eprintln!("reproduce's stages (wall time):");
+        for (what, seconds) in &self.done {
+            eprintln!("  {what:<60} {seconds:7.1} s");
+        }
+    }
+}
+
 /// Per hold of u: S1's step limit and the far starts at HOLD_STEP, through this run's FMUs, and OMSimulator's
 /// hold with them and with the controller packaged for it (order 1, into DIR/fmus-omsimulator/).
 fn hold_survey(out: &std::path::Path, fmus: &Fmus, s1: &Scenario, gain: &GainFile) -> Result<TaylorHold> {
@@ -173,17 +231,20 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
     let out = &args.out;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
 
-    eprintln!("designing the gains ...");
+    let mut stages = Stages::default();
+    stages.start("designing the gains");
     let gains = designed_gains(out)?;
-    eprintln!("packaging the FMUs into {} ...", out.join("fmus").display());
+    stages.start(format!("packaging the FMUs into {}", out.join("fmus").display()));
     let packaging = Packaging::with_gains(&out.join("gains/default.json"))?;
     for fmu in models::ALL {
         syncfmu::package::package(fmu, &packaging, &out.join("fmus"), &Fmi::ALL)?;
     }
+    // The campaign (Python and Dask) runs beside the Rust master's runs below, which use one core.
+    let campaign_run = (!args.no_campaign).then(|| start_campaign(out));
     let fmus = Fmus::load(&out.join("fmus"))?;
     let scenarios = Scenario::all()?;
     let gain = |name: &str| &gains.iter().find(|(n, _)| n == name).expect("both gains designed").1;
-    eprintln!("writing each scenario as an SSP archive into {} ...", out.join("ssp").display());
+    stages.start(format!("writing each scenario as an SSP archive into {}", out.join("ssp").display()));
     for scenario in &scenarios {
         let Some((label, g)) = gains.iter().find(|(n, _)| *n == scenario.gains) else {
             anyhow::bail!(
@@ -211,6 +272,11 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
             .expect("a valid template")
             .progress_chars("=> "),
     );
+    stages.start(format!(
+        "every scenario under each run of tests/runs.toml ({} runs)",
+        scenarios.len() * paper_runs.len()
+    ));
+    stages.quiet();
     let mut runs = vec![];
     if args.csv {
         std::fs::create_dir_all(out.join("csv"))?;
@@ -249,6 +315,7 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
             bar.inc(1);
         }
     }
+    stages.start("the sweep of the step on S1");
     let s1 = Scenario::find("s1")?;
     let mut sweep = vec![];
     for (name, steps) in [("paper", &SWEEP_PAPER[..]), ("default", &SWEEP_DEFAULT[..])] {
@@ -267,6 +334,7 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
         }
     }
     // The step policies on S1 at 20 ms, from S1's start and with the slave 1000 from the master.
+    stages.start("the step policies");
     let mut policies = vec![];
     let mut far = s1.clone();
     far.slave_ic = std::array::from_fn(|i| s1.master_ic[i] + POLICY_DISTANCE / 3f64.sqrt());
@@ -293,16 +361,19 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
             }
         }
     }
+    stages.start("the hold of u, per order");
     bar.set_message("the hold of u, per order");
     let taylor = hold_survey(out, &fmus, &s1, gain("default"))?;
-    let campaign = (!args.no_campaign).then(|| {
-        bar.set_message("the small Monte-Carlo campaign (Dask)");
-        small_campaign(out)
+    bar.finish_and_clear();
+    stages.loud();
+    let campaign = campaign_run.map(|started| {
+        stages.start("waiting for the small Monte-Carlo campaign (Dask)");
+        started.and_then(finish_campaign)
     });
     if let Some(Err(why)) = &campaign {
         eprintln!("warning: the small campaign did not run: {why}");
     }
-    bar.finish_and_clear();
+    stages.start("writing the report");
     let report = Report {
         campaign,
         gains,
@@ -328,5 +399,6 @@ pub fn reproduce(args: ReproduceArgs) -> Result<()> {
         report.elapsed_s,
         path.display()
     );
+    stages.print();
     Ok(())
 }
