@@ -12,6 +12,7 @@ per platform runs every case (tests/wine.py); the tests compare what the two pri
 - 10^4 instantiate / step / free cycles of each FMU without growth of the process's memory."""
 
 import re
+import tomllib
 import zipfile
 
 import numpy as np
@@ -293,6 +294,10 @@ def test_the_runtimes_own_tests_pass_on_windows(masters):
     done = wine.run([str(REPO / "tools" / "scripts" / "win64-cargo"), "test", "--release", "-p", "fmu-runtime"],
                     env=env, text=True, timeout=1800)
     results = re.findall(r"test result: ok\. (\d+) passed; (\d+) failed", done.stdout)
-    assert len(results) >= 5 and all(failed == "0" for _, failed in results), done.stdout[-3000:]
+    # One result per test binary: the library's unit tests and each [[test]] target of the crate (no
+    # doc-tests for another target).
+    binaries = 1 + len(tomllib.loads((REPO / "fmu-runtime" / "Cargo.toml").read_text())["test"])
+    assert len(results) == binaries and all(failed == "0" for _, failed in results), done.stdout[-3000:]
+    # Each test under its file's module in tests/all.rs (runtime::..., panic_hook::...).
     for name in ("panic_becomes_fatal_not_abort", "a_panic_goes_to_the_logger_and_not_to_stderr"):
-        assert re.search(rf"^test {name} \.\.\. ok$", done.stdout, re.M), name
+        assert re.search(rf"^test (\w+::)*{name} \.\.\. ok$", done.stdout, re.M), name

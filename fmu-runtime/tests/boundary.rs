@@ -2,7 +2,7 @@
 //! model: arrays that overlap each other, misaligned or impossibly long arrays, components and FMU states
 //! that are not this model's or no longer live, and a model whose code panics where no instance exists yet.
 
-mod toy;
+use crate::toy;
 
 use fmu_runtime::fmi2 as ffi;
 use fmu_runtime::fmi2::fmi2Status::{self, *};

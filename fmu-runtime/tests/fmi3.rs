@@ -1,7 +1,7 @@
 //! The FMI 3.0 C API through its functions, on the toy model: lifecycle, the state machines, bad input,
 //! failed steps, panics, FMU states (and FMI 2.0's refused), model exchange, instantiation.
 
-mod toy;
+use crate::toy;
 
 use fmu_runtime::fmi3::fmi3Status::{self, *};
 use fmu_runtime::testing::fmi3::{instantiate_refusal3, Harness3, Kind};

@@ -4,7 +4,7 @@
 //! (finding 5), and sets that change nothing in a state that forbids the change (issue 21, item 2). The
 //! figures are the toy's equations worked by hand; each test was seen to fail before its fix.
 
-mod toy;
+use crate::toy;
 
 use fmu_runtime::fmi2::fmi2Status::{self, *};
 use fmu_runtime::fmi2::fmi2Type;

@@ -2,7 +2,7 @@
 //! the state machine of FMI 2.0 §3.2.3, bad input, event iteration, FMU states, directional derivatives
 //! and the XML. The figures are the toy's equations worked by hand.
 
-mod toy;
+use crate::toy;
 
 use fmu_runtime::fmi2::fmi2Status::{self, *};
 use fmu_runtime::fmi2::{fmi2False, fmi2True};

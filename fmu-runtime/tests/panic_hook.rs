@@ -1,14 +1,25 @@
 //! Finding 8 of issue 14: a panic inside the FMU reaches the importer's logger, not the host's stderr.
 //! The panic hook is process-wide, so this test runs the panicking part in a child process (this same
 //! test binary, selected by an environment variable) and looks at what the child wrote to stderr.
+//! (The child runs this one test by its full name, so it runs nothing else of tests/all.rs.)
 
-mod toy;
+use crate::toy;
 
 use fmu_runtime::fmi2::fmi2Status::*;
 use fmu_runtime::testing::Harness;
 use toy::{vr, Toy, Var};
 
 const CHILD: &str = "SYNCFMU_PANIC_HOOK_CHILD";
+const NAME: &str = "a_panic_goes_to_the_logger_and_not_to_stderr";
+
+/// The test's name as the harness knows it: its module path without the crate's name (`panic_hook::...`
+/// in tests/all.rs).
+fn full_name() -> String {
+    match module_path!().split_once("::") {
+        Some((_crate, module)) => format!("{module}::{NAME}"),
+        None => NAME.to_string(),
+    }
+}
 
 #[test]
 fn a_panic_goes_to_the_logger_and_not_to_stderr() {
@@ -24,7 +35,7 @@ fn a_panic_goes_to_the_logger_and_not_to_stderr() {
         return;
     }
     let out = std::process::Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", "a_panic_goes_to_the_logger_and_not_to_stderr", "--nocapture", "--test-threads=1"])
+        .args(["--exact", &full_name(), "--nocapture", "--test-threads=1"])
         .env(CHILD, "1")
         .output()
         .unwrap();

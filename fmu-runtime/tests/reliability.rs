@@ -1,7 +1,7 @@
 //! What a hostile or careless importer can do, on the toy model: each test is one finding of issue 14
 //! (docs/reliability.md) and fails without its fix.
 
-mod toy;
+use crate::toy;
 
 use fmu_runtime::fmi2 as ffi;
 use fmu_runtime::fmi2::fmi2Status::{self, *};

@@ -1,7 +1,7 @@
 //! The runtime through its C functions, on the toy model: lifecycle, state machine, bad input,
 //! failed steps, panics, FMU states and logging.
 
-mod toy;
+use crate::toy;
 
 use fmu_runtime::fmi2::fmi2Status::{self, *};
 use fmu_runtime::testing::{instantiate_refusal, Harness};

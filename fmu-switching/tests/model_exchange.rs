@@ -4,7 +4,7 @@
 //! (k + 1) Ts; U_k is SplitMix64's draw k.
 
 use fmu_runtime::fmi2::fmi2EventInfo;
-mod common;
+use crate::common;
 
 use fmu_runtime::fmi2::fmi2Status::*;
 use fmu_runtime::testing::Harness;

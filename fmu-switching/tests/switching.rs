@@ -1,6 +1,6 @@
 //! The switching law through the runtime's C functions: values at communication points.
 
-mod common;
+use crate::common;
 
 use fmu_runtime::fmi2::fmi2Status::*;
 use fmu_runtime::testing::Harness;

@@ -44,11 +44,10 @@ export ASAN_OPTIONS="detect_leaks=1:exitcode=86:abort_on_error=0"
 start=$SECONDS
 say "$nightly, target $target"
 
-# The runtime's tests that drive the C functions (tests/panic_strategy.rs is a compile check with the
-# host's rustc, which cannot read a sanitized build).
-cargo "+$toolchain" test --quiet -p fmu-runtime --target "$target" --lib \
-    --test threads --test boundary --test runtime --test reliability --test model_exchange --test panic_hook \
-    --test fmi3 --test fmi3_boundary
+# The runtime's tests: its two test binaries (fmu-runtime/Cargo.toml), all but tests/panic_strategy.rs, a
+# compile check with the host's rustc, which cannot read a sanitized build.
+cargo "+$toolchain" test --quiet -p fmu-runtime --target "$target" --lib --test threads --test all \
+    -- --skip panic_strategy::
 
 say "runtime tests: $((SECONDS - start)) s"
 # The models' FMI binaries, as the packager builds them (cdylib with the exports), instrumented.

@@ -1,6 +1,6 @@
 //! `syncfmu batch`: a bad case file is refused before anything runs, naming the file and the field.
 
-mod common;
+use crate::common;
 
 /// Runs `syncfmu batch` on a case file of `text`, which it must refuse (exit 1): its stderr and the output
 /// path it was given.

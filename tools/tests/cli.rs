@@ -1,6 +1,6 @@
 //! The co-simulation commands answer bad requests with the file and field at fault and a non-zero exit.
 
-mod common;
+use crate::common;
 use common::run_syncfmu;
 
 fn temp(name: &str) -> std::path::PathBuf {

@@ -1,7 +1,7 @@
 //! Gain design: each objective meets its own constraints, certificates survive the independent check,
 //! the paper's figures are reproduced, and the command line answers bad requests clearly.
 
-mod common;
+use crate::common;
 use common::run_syncfmu;
 use syncfmu::design::error_dynamics::{alpha_grid, Polytope};
 use syncfmu::design::gain_file::GainFile;

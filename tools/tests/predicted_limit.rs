@@ -5,7 +5,7 @@ use fmu_controller::jet::MAX_ORDER;
 use syncfmu::design::held_loop::{error_norms, error_norms_from, error_norms_with_hold, S1};
 use syncfmu::design::transverse_exponent::{largest_exponent, largest_exponent_with_hold};
 
-mod common;
+use crate::common;
 use common::default_k;
 
 const PAPER_K: [f64; 3] = [-28.3433, -543.0217, 1.0950];

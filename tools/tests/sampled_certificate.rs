@@ -7,7 +7,7 @@ use fmu_plant::physics;
 use nalgebra::{Matrix3, Vector3};
 use syncfmu::design::sampled_lkf::{largest_step, Region, MASTER_BOX, MASTER_RATES, MASTER_SPEED, TABLE_DECAY};
 
-mod common;
+use crate::common;
 use common::{advance, default_k, shipped_gain, visit_region, Uniform};
 
 #[test]

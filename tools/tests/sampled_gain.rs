@@ -11,7 +11,7 @@ use syncfmu::design::gain_file::GainFile;
 use syncfmu::design::held_loop::error_norms_from;
 use syncfmu::design::sampled_lkf::{check, Region};
 
-mod common;
+use crate::common;
 use common::shipped_gain as shipped;
 
 fn h_star(file: &GainFile, c: f64) -> f64 {

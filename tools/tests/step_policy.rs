@@ -9,7 +9,7 @@ use fmu_plant::ode::dopri5::{self, Tolerances};
 use fmu_plant::physics;
 use syncfmu::cosim::step_policy::{StepPolicy, StepRule};
 
-mod common;
+use crate::common;
 use common::{shipped_gain, Uniform};
 
 const TOL: Tolerances = Tolerances { rel_tol: 1e-11, abs_tol: 1e-12 };

@@ -11,7 +11,7 @@ use syncfmu::design::held_loop::error_norms_with_hold;
 use syncfmu::design::sampled_lkf::TABLE_DECAY;
 use syncfmu::design::taylor_hold::{bounds, contraction, largest_step, TaylorCertificate, MASTER_DERIVATIVES};
 
-mod common;
+use crate::common;
 use common::{advance, shipped_gain, visit_region, Uniform, TIGHT};
 
 /// The master's step (no control).

@@ -1,4 +1,4 @@
-//! What several integration tests share (each test file is its own crate and uses part of it).
+//! What several integration tests share (tests/all.rs compiles it once for all of them).
 #![allow(dead_code)]
 
 use fmu_plant::ode::dopri5::{self, Tolerances};
