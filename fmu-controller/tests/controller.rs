@@ -2,7 +2,7 @@
 
 use fmu_controller::{gains, SyncController as C, Var};
 use fmu_runtime::fmi2::fmi2Status::*;
-use fmu_runtime::testing::Harness;
+use fmu_testing::Harness;
 
 const STATES: [u32; 6] =
     [Var::Xm as u32, Var::Ym as u32, Var::Zm as u32, Var::Xs as u32, Var::Ys as u32, Var::Zs as u32];
@@ -111,7 +111,7 @@ fn variable_table_is_consistent() {
 #[test]
 fn equations_write_only_calculated_variables() {
     let inputs = [(Var::Xm, M[0]), (Var::Ym, M[1]), (Var::Zm, M[2]), (Var::Xs, S[0]), (Var::Ys, S[1]), (Var::Zs, S[2])];
-    fmu_runtime::testing::check_writes_calculated_only::<C>(&inputs, 0.0, 1e-3).unwrap();
+    fmu_testing::check_writes_calculated_only::<C>(&inputs, 0.0, 1e-3).unwrap();
 }
 
 /// Issue 14, finding 6: e_norm is computed without overflow (it was inf once |e| > 1.3e154) and its

@@ -4,7 +4,7 @@
 
 use fmu_controller::{gains, SyncController as C, Var};
 use fmu_runtime::fmi2::fmi2Status::*;
-use fmu_runtime::testing::Harness;
+use fmu_testing::Harness;
 
 const STATES: [Var; 6] = [Var::Xm, Var::Ym, Var::Zm, Var::Xs, Var::Ys, Var::Zs];
 const U: [u32; 3] = [Var::U1 as u32, Var::U2 as u32, Var::U3 as u32];

@@ -7,8 +7,8 @@ use fmu_controller::jet::{self, MAX_ORDER};
 use fmu_controller::{gains, SyncController as C, Var};
 use fmu_runtime::fmi2::fmi2Status::*;
 use fmu_runtime::fmi3::fmi3Status::{fmi3Error, fmi3OK};
-use fmu_runtime::testing::fmi3::Harness3;
-use fmu_runtime::testing::Harness;
+use fmu_testing::fmi3::Harness3;
+use fmu_testing::Harness;
 
 const STATES: [u32; 6] =
     [Var::Xm as u32, Var::Ym as u32, Var::Zm as u32, Var::Xs as u32, Var::Ys as u32, Var::Zs as u32];

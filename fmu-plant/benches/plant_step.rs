@@ -4,7 +4,7 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use fmu_plant::ode::{dopri5, rk4};
 use fmu_plant::{physics, UnifiedChaoticSystem as Plant, Var};
-use fmu_runtime::testing::Harness;
+use fmu_testing::Harness;
 
 const STATE: [u32; 3] = [Var::X as u32, Var::Y as u32, Var::Z as u32];
 const CONTROL: [u32; 3] = [Var::U1 as u32, Var::U2 as u32, Var::U3 as u32];

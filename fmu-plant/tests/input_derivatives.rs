@@ -7,7 +7,7 @@ use fmu_plant::ode::dopri5::Tolerances;
 use fmu_plant::ode::input::{self, InputPolynomial, Solver, MAX_INPUT_ORDER};
 use fmu_plant::{UnifiedChaoticSystem as Plant, Var};
 use fmu_runtime::fmi2::fmi2Status::{self, *};
-use fmu_runtime::testing::Harness;
+use fmu_testing::Harness;
 
 const STATE: [u32; 3] = [Var::X as u32, Var::Y as u32, Var::Z as u32];
 const U: [u32; 3] = [Var::U1 as u32, Var::U2 as u32, Var::U3 as u32];

@@ -5,8 +5,8 @@
 use fmu_plant::{UnifiedChaoticSystem as Plant, Var};
 use fmu_runtime::fmi2::fmi2Status::*;
 use fmu_runtime::model::Type;
-use fmu_runtime::testing::Harness;
 use fmu_runtime::VariableSet;
+use fmu_testing::Harness;
 
 const STATE: [u32; 3] = [Var::X as u32, Var::Y as u32, Var::Z as u32];
 

@@ -5,8 +5,8 @@ use fmu_plant::ode::{dopri5, rk4};
 use fmu_plant::{physics, UnifiedChaoticSystem as Plant, Var};
 use fmu_runtime::fmi2::fmi2Status::*;
 use fmu_runtime::model::Type;
-use fmu_runtime::testing::Harness;
 use fmu_runtime::VariableSet;
+use fmu_testing::Harness;
 
 const STATE: [u32; 3] = [Var::X as u32, Var::Y as u32, Var::Z as u32];
 
@@ -41,9 +41,9 @@ fn variable_table_is_consistent() {
 #[test]
 fn equations_and_step_write_only_calculated_variables() {
     let inputs = [(Var::Alpha, 0.4), (Var::U1, 1.5), (Var::U2, -2.0), (Var::U3, 0.25)];
-    fmu_runtime::testing::check_writes_calculated_only::<Plant>(&inputs, 0.0, 1e-2).unwrap();
+    fmu_testing::check_writes_calculated_only::<Plant>(&inputs, 0.0, 1e-2).unwrap();
     let rk4 = [(Var::Solver, 1.0), (Var::Alpha, 1.0)];
-    fmu_runtime::testing::check_writes_calculated_only::<Plant>(&rk4, 3.0, 1e-2).unwrap();
+    fmu_testing::check_writes_calculated_only::<Plant>(&rk4, 3.0, 1e-2).unwrap();
 }
 
 #[test]

@@ -20,7 +20,9 @@
 //! | [`description`] | the GUID, a build's start values, modelDescription.xml (FMI 2.0), documentation/index.html | core, model |
 //! | [`fmi2`] | FMI 2.0: C types, the state tables (one per interface), the variadic logger, the C functions (common, co-simulation, model exchange), `export_fmi2!` | ffi, core, model, description |
 //! | [`fmi3`] | FMI 3.0: the same shape (its C types, state tables, log-message callback, C functions, `export_fmi3!`) | ffi, core, model, description |
-//! | `testing` (feature `testing`) | the test importers: drive a model through each standard's C functions, record the log | fmi2, fmi3, core, model, description |
+//!
+//! The test importers, which drive a model through each standard's C functions and record its log, are the
+//! crate `fmu-testing` (a dev-dependency of this crate and of every model).
 //!
 //! This file is the facade: it re-exports the model API (the model crates import from the crate root)
 //! and nothing in the crate imports from it.
@@ -31,7 +33,5 @@ pub mod ffi;
 pub mod fmi2;
 pub mod fmi3;
 pub mod model;
-#[cfg(feature = "testing")]
-pub mod testing;
 
 pub use model::{check_table, Model, ModelInfo, StepFailure, Values, Variable, VariableSet};

@@ -10,8 +10,8 @@ use fmu_runtime::fmi2::{fmi2Boolean, fmi2Component, fmi2FMUstate, fmi2False, fmi
 use fmu_runtime::model::rules::{calculated, count_calculated, rules, Rule};
 use fmu_runtime::model::table::VariableSet;
 use fmu_runtime::model::variable::Variable;
-use fmu_runtime::testing::{instantiate_refusal, Harness};
 use fmu_runtime::{Model, ModelInfo, StepFailure, Values};
+use fmu_testing::{instantiate_refusal, Harness};
 use toy::{vr, Toy, Var};
 
 fn ready() -> Harness<Toy> {

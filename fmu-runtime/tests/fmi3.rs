@@ -4,8 +4,8 @@
 use crate::toy;
 
 use fmu_runtime::fmi3::fmi3Status::{self, *};
-use fmu_runtime::testing::fmi3::{instantiate_refusal3, Harness3, Kind};
-use fmu_runtime::testing::Harness;
+use fmu_testing::fmi3::{instantiate_refusal3, Harness3, Kind};
+use fmu_testing::Harness;
 use toy::{vr, Toy, Var};
 
 /// The value reference of `time`: the one after the table's last.

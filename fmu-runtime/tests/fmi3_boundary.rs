@@ -8,8 +8,8 @@ use crate::toy;
 use fmu_runtime::fmi3 as ffi;
 use fmu_runtime::fmi3::fmi3Status::*;
 use fmu_runtime::fmi3::UpdateOut;
-use fmu_runtime::testing::fmi3::Harness3;
-use fmu_runtime::testing::Harness;
+use fmu_testing::fmi3::Harness3;
+use fmu_testing::Harness;
 use std::ffi::c_void;
 use toy::{vr, Toy, Var};
 

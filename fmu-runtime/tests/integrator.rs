@@ -8,7 +8,7 @@ use crate::toy;
 
 use fmu_runtime::fmi2::fmi2Status::{self, *};
 use fmu_runtime::fmi2::fmi2Type;
-use fmu_runtime::testing::Harness;
+use fmu_testing::Harness;
 use toy::{vr, Toy, Var};
 
 fn continuous() -> Harness<Toy> {

@@ -248,7 +248,6 @@ fn the_top_level_modules_import_in_one_direction() {
         ("description", &["core", "model"]),
         ("fmi2", &["ffi", "core", "model", "description"]),
         ("fmi3", &["ffi", "core", "model", "description"]),
-        ("testing", &["fmi2", "fmi3", "core", "model", "description"]),
     ];
     let graphs = folder_graphs();
     let root = graphs.get(Path::new("")).cloned().unwrap_or_default();

@@ -6,7 +6,7 @@ use crate::toy;
 
 use fmu_runtime::fmi2::fmi2Status::{self, *};
 use fmu_runtime::fmi2::{fmi2False, fmi2True};
-use fmu_runtime::testing::Harness;
+use fmu_testing::Harness;
 use toy::{vr, Toy, Var};
 
 fn last_error(h: &Harness<Toy>) -> String {

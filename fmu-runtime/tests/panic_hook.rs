@@ -6,7 +6,7 @@
 use crate::toy;
 
 use fmu_runtime::fmi2::fmi2Status::*;
-use fmu_runtime::testing::Harness;
+use fmu_testing::Harness;
 use toy::{vr, Toy, Var};
 
 const CHILD: &str = "SYNCFMU_PANIC_HOOK_CHILD";

@@ -5,7 +5,7 @@ use crate::toy;
 
 use fmu_runtime::fmi2 as ffi;
 use fmu_runtime::fmi2::fmi2Status::{self, *};
-use fmu_runtime::testing::Harness;
+use fmu_testing::Harness;
 use toy::{vr, Toy, Var};
 
 fn ready() -> Harness<Toy> {

@@ -4,7 +4,7 @@
 use crate::toy;
 
 use fmu_runtime::fmi2::fmi2Status::{self, *};
-use fmu_runtime::testing::{instantiate_refusal, Harness};
+use fmu_testing::{instantiate_refusal, Harness};
 use toy::{vr, Toy, Var};
 
 fn ready() -> Harness<Toy> {

@@ -3,12 +3,12 @@
 //! them: an instant counts as reached within a relative 1e-9; sample k is taken at k Ts and holds until
 //! (k + 1) Ts; U_k is SplitMix64's draw k.
 
-use fmu_runtime::fmi2::fmi2EventInfo;
 use crate::common;
+use fmu_runtime::fmi2::fmi2EventInfo;
 
 use fmu_runtime::fmi2::fmi2Status::*;
-use fmu_runtime::testing::Harness;
 use fmu_switching::{laws, SwitchingLaw as L, Var};
+use fmu_testing::Harness;
 
 /// A law in continuous-time mode after initialization with these parameters and this stop time and the
 /// first event iteration.

@@ -3,8 +3,8 @@
 use crate::common;
 
 use fmu_runtime::fmi2::fmi2Status::*;
-use fmu_runtime::testing::Harness;
 use fmu_switching::{laws, SwitchingLaw as L, Var};
+use fmu_testing::Harness;
 
 fn law(setup: &[(Var, f64)], ints: &[(Var, i32)]) -> Harness<L> {
     common::configured(Harness::<L>::new("law"), setup, ints, None)
@@ -103,7 +103,7 @@ fn variable_table_is_consistent() {
 fn equations_write_only_calculated_variables() {
     for law in 0..=5 {
         let inputs = [(Var::Law, f64::from(law)), (Var::SamplePeriod, 0.25), (Var::EnableLaw, 1.0)];
-        fmu_runtime::testing::check_writes_calculated_only::<L>(&inputs, 1.3, 1e-3).unwrap();
+        fmu_testing::check_writes_calculated_only::<L>(&inputs, 1.3, 1e-3).unwrap();
     }
 }
 

@@ -55,8 +55,8 @@ fmus="$CARGO_TARGET_DIR/fmus"
 rm -rf "$fmus"
 for spec in fmu-plant:UnifiedChaoticSystem fmu-controller:SyncController fmu-switching:SwitchingLaw; do
     package=${spec%%:*} model=${spec##*:}
-    # With the runtime's features of the test build above, whose build of it is then used again.
-    cargo "+$toolchain" rustc --quiet -p "$package" --lib --crate-type cdylib --features fmi-export,fmu-runtime/testing \
+    # The runtime as the test build above built it (the same features), used again.
+    cargo "+$toolchain" rustc --quiet -p "$package" --lib --crate-type cdylib --features fmi-export \
         --target "$target"
     mkdir -p "$fmus/$model/binaries/linux64" "$fmus/fmi3/$model/binaries/x86_64-linux"
     cp "$CARGO_TARGET_DIR/$target/debug/lib${package//-/_}.so" "$fmus/$model/binaries/linux64/$model.so"

@@ -52,7 +52,7 @@ pub struct ModelInfo {
 ///
 /// A model writes only the variables it calculates (outputs and locals: states, derivatives, discrete
 /// locals); inputs and parameters are the importer's. The runtime relies on it to put back no more than
-/// those after a failed evaluation or step, and `testing::check_writes_calculated_only` tests it.
+/// those after a failed evaluation or step, and `fmu_testing::check_writes_calculated_only` tests it.
 ///
 /// Model exchange needs no more than this: the continuous states and their derivatives are variables of
 /// the table (`Variable::derivative`), [`Model::evaluate`] computes the derivatives, and a model whose

@@ -1,8 +1,8 @@
 //! What the law's tests share: an instance configured through initialization.
 
 use fmu_runtime::fmi2::fmi2Status::*;
-use fmu_runtime::testing::Harness;
 use fmu_switching::{SwitchingLaw, Var};
+use fmu_testing::Harness;
 
 /// `h` set up (start 0, this stop time), its parameters set during initialization, initialized.
 pub fn configured(

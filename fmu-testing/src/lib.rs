@@ -1,12 +1,13 @@
+#![deny(unsafe_op_in_unsafe_fn)]
 //! An importer for tests and benchmarks: drives a model through the same C functions the exported
-//! symbols forward to, and records what the FMU logs. Enabled by the `testing` feature. This file is FMI
-//! 2.0's importer, fmi3.rs FMI 3.0's.
+//! symbols forward to, and records what the FMU logs. A dev-dependency of fmu-runtime and of every model
+//! (Cargo.toml says why it is a crate of its own). This file is FMI 2.0's importer, fmi3.rs FMI 3.0's.
 
 pub mod fmi3;
 
-use crate::fmi2 as ffi;
-use crate::fmi2::*;
-use crate::model::Model;
+use fmu_runtime::fmi2 as ffi;
+use fmu_runtime::fmi2::*;
+use fmu_runtime::model::Model;
 use std::ffi::{c_int, CStr, CString};
 use std::sync::Mutex;
 
@@ -51,7 +52,7 @@ impl Log {
 }
 
 extern "C" {
-    /// src/testing/logger.c: formats with vsnprintf and calls the environment's `record`.
+    /// src/logger.c: formats with vsnprintf and calls the environment's `record`.
     fn syncfmu_test_logger(
         env: fmi2ComponentEnvironment,
         instance: fmi2String,
@@ -142,7 +143,7 @@ impl<M: Model> Harness<M> {
         let log: Box<Log> = Box::default();
         let functions = callbacks(&log);
         let name = CString::new(name).unwrap();
-        let guid = CString::new(crate::description::guid::<M>()).unwrap();
+        let guid = CString::new(fmu_runtime::description::guid::<M>()).unwrap();
         let c = unsafe {
             ffi::instantiate::<M>(
                 name.as_ptr(),
@@ -366,8 +367,8 @@ unsafe impl<M: Model> Send for Harness<M> {}
 /// Runs initialize, update_discrete, evaluate and a step of `h` from `t` on the start values with
 /// `inputs` set; `Err` names the first variable written that should not have been.
 pub fn check_writes_calculated_only<M: Model>(inputs: &[(M::Var, f64)], t: f64, h: f64) -> Result<(), String> {
-    use crate::model::VariableSet;
-    let mut values = crate::model::Values::<M::Var>::start();
+    use fmu_runtime::model::VariableSet;
+    let mut values = fmu_runtime::model::Values::<M::Var>::start();
     for &(v, x) in inputs {
         values.set_real(v, x);
     }

@@ -3,9 +3,9 @@
 //! arguments), so unlike FMI 2.0's (logger.c) it is written here.
 
 use super::FmuState;
-use crate::fmi3 as ffi;
-use crate::fmi3::*;
-use crate::model::Model;
+use fmu_runtime::fmi3 as ffi;
+use fmu_runtime::fmi3::*;
+use fmu_runtime::model::Model;
 use std::ffi::{CStr, CString};
 use std::sync::Mutex;
 
@@ -98,7 +98,7 @@ impl<M: Model> Harness3<M> {
     pub fn new(kind: Kind, name: &str) -> Self {
         let log: Box<Log3> = Box::default();
         let name = CString::new(name).unwrap();
-        let token = CString::new(crate::description::token::<M>()).unwrap();
+        let token = CString::new(fmu_runtime::description::token::<M>()).unwrap();
         let r = request(&name, &token, &log);
         let instance = unsafe {
             match kind {
