@@ -16,8 +16,10 @@ phase "cargo fmt --check" cargo fmt --all -- --check
 # python/pyproject.toml.
 phase "ruff" .venv/bin/ruff check --config python/pyproject.toml python examples
 phase "mypy" .venv/bin/mypy --config-file python/pyproject.toml
-phase "cargo clippy" cargo clippy --workspace --all-targets --all-features -- -D warnings
-phase "cargo doc" env RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
+# Clippy and rustdoc in the release profile: their build scripts and proc-macros (syn, serde_derive, bindgen
+# ...) are then the release build's, built once (clippy 108 s -> 58 s after main.sh, BENCHMARKS.md).
+phase "cargo clippy" cargo clippy --release --workspace --all-targets --all-features -- -D warnings
+phase "cargo doc" env RUSTDOCFLAGS="-D warnings" cargo doc --release --workspace --no-deps --quiet
 phase "cargo test --release" cargo test --release --workspace
 # The C boundary under AddressSanitizer (issue 24, docs/reliability.md): the nightly toolchain's build of the
 # runtime and models in target/sanitize, the runtime's threaded and bad-input tests and a fuzzer slice.
