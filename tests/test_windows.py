@@ -291,11 +291,12 @@ def test_the_runtimes_own_tests_pass_on_windows(masters):
     # Wine's own errors on stderr here (the other tests compare outputs and keep them off): once, under
     # load, this binary printed nothing and exited 1, with nothing to say why.
     env = dict(env, WINEDEBUG="err+all")
-    done = wine.run([str(REPO / "tools" / "scripts" / "win64-cargo"), "test", "--release", "-p", "fmu-runtime"],
+    done = wine.run([str(REPO / "tools" / "scripts" / "win64-cargo"), "test", "--release", "-p", "fmu-runtime",
+                     "--lib", "--tests"],
                     env=env, text=True, timeout=1800)
     results = re.findall(r"test result: ok\. (\d+) passed; (\d+) failed", done.stdout)
-    # One result per test binary: the library's unit tests and each [[test]] target of the crate (no
-    # doc-tests for another target).
+    # One result per test binary: the library's unit tests and each [[test]] target of the crate (--lib
+    # --tests: no doc-tests, which cargo runs for another target too since 1.89).
     binaries = 1 + len(tomllib.loads((REPO / "fmu-runtime" / "Cargo.toml").read_text())["test"])
     assert len(results) == binaries and all(failed == "0" for _, failed in results), done.stdout[-3000:]
     # Each test under its file's module in tests/all.rs (runtime::..., panic_hook::...).
