@@ -95,8 +95,9 @@ impl Platform {
         match self {
             Platform::Linux64 => &[],
             // The COFF symbol table (a third of the DLL) serves no importer: a DLL's exports are a table of
-            // their own (.edata), which stays.
-            Platform::Win64 => &["-C", "strip=symbols"],
+            // their own (.edata), which stays. GNU ld writes the link's time into a DLL's PE header: without
+            // it, two builds of one source give the same bytes, as the linux64 ones do.
+            Platform::Win64 => &["-C", "strip=symbols", "-C", "link-arg=-Wl,--no-insert-timestamp"],
         }
     }
 
