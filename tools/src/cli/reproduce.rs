@@ -76,14 +76,34 @@ fn start_campaign(out: &std::path::Path) -> std::result::Result<CampaignRun, Str
         .stderr(std::process::Stdio::piped())
         .spawn()
         .map_err(|e| format!("starting {}: {e}", python.display()))?;
-    Ok(std::thread::spawn(move || child.wait_with_output()))
+    let pid = child.id();
+    Ok(CampaignRun { pid, output: Some(std::thread::spawn(move || child.wait_with_output())) })
 }
 
-type CampaignRun = std::thread::JoinHandle<std::io::Result<std::process::Output>>;
+/// The campaign's process and the thread collecting its output. Dropped unfinished (reproduce stopped at
+/// an error), it interrupts the campaign as Ctrl-C would, so that no campaign goes on writing into DIR
+/// after reproduce has exited; the campaign then closes its Dask cluster.
+struct CampaignRun {
+    pid: u32,
+    output: Option<std::thread::JoinHandle<std::io::Result<std::process::Output>>>,
+}
+
+impl Drop for CampaignRun {
+    fn drop(&mut self) {
+        if self.output.as_ref().is_some_and(|thread| !thread.is_finished()) {
+            // Not finished: the child is not reaped yet (but for the instant between its reaping and the
+            // thread's end), so the pid is still the campaign's.
+            unsafe { libc::kill(self.pid as libc::pid_t, libc::SIGINT) };
+        }
+    }
+}
 
 /// The started campaign's summary line, or why it failed (its stderr).
-fn finish_campaign(run: CampaignRun) -> std::result::Result<String, String> {
+fn finish_campaign(mut run: CampaignRun) -> std::result::Result<String, String> {
     let done = run
+        .output
+        .take()
+        .expect("a started campaign's thread")
         .join()
         .map_err(|_| "the thread waiting for python -m syncfmu.campaign panicked".to_string())?
         .map_err(|e| format!("waiting for python -m syncfmu.campaign: {e}"))?;
