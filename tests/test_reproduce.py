@@ -2,9 +2,13 @@
 
 import io
 import os
+import pathlib
 import re
+import time
 import zipfile
 
+import commands
+from conftest import REPO
 from syncfmu import all_scenarios, paper_runs
 
 
@@ -85,3 +89,31 @@ def verdict_states_the_limits(out, html):
                 assert f"Reproduces the paper's Fig. {paper[plot]}" in section, (name, plot)
         assert section.count("The paper has no such figure") == sum(p not in paper for p in ["law", "states", "phase"]) \
             + 2 * ("error" not in paper), name
+
+
+def test_a_reproduce_stopped_by_an_error_leaves_no_campaign_running(tmp_path):
+    # reproduce starts the small campaign once the FMUs are packaged, beside its runs; here it stops right
+    # after, at the SSP archives (out/ssp is a file). The campaign must stop with it (interrupted as by
+    # Ctrl-C), not go on writing out/campaign/ after reproduce has exited: it takes about 20 s to finish.
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "ssp").write_text("not a folder")
+    done = commands.run([REPO / "target" / "release" / "syncfmu", "reproduce", "--out", out], expect=1)
+    assert f"{out / 'ssp'}" in done.stderr, done.stderr
+    campaign = str(out / "campaign")
+
+    def running() -> bool:
+        """A process whose command line names out/campaign (the campaign's --out) is alive."""
+        for cmdline in pathlib.Path("/proc").glob("[0-9]*/cmdline"):
+            try:
+                if campaign.encode() in cmdline.read_bytes():
+                    return True
+            except OSError:  # gone meanwhile
+                pass
+        return False
+
+    deadline = time.monotonic() + 30
+    while running() and time.monotonic() < deadline:
+        time.sleep(0.5)
+    assert not running(), "the campaign outlived reproduce by 30 s"
+    assert not (out / "campaign" / "report.html").exists(), "the campaign ran to its end after reproduce exited"
