@@ -1,11 +1,11 @@
 //! The runtime's integration tests as one binary (Cargo.toml says why): each file below is a module,
-//! the toy model they share is compiled once. tests/threads.rs is a binary of its own (Cargo.toml).
+//! the toy model they share is compiled once. tests/threads.rs and tests/fmi3_boundary.rs are binaries of
+//! their own (Cargo.toml).
 
 mod toy;
 
 mod boundary;
 mod fmi3;
-mod fmi3_boundary;
 mod integrator;
 mod layout;
 mod model_exchange;

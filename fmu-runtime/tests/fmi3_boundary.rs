@@ -3,7 +3,7 @@
 //! variable, components that are another standard's, freed twice or never ours, FMU states freed with
 //! their instance or made by the other standard's instance of the same model.
 
-use crate::toy;
+mod toy;
 
 use fmu_runtime::fmi3 as ffi;
 use fmu_runtime::fmi3::fmi3Status::*;

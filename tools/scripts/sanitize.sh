@@ -44,9 +44,9 @@ export ASAN_OPTIONS="detect_leaks=1:exitcode=86:abort_on_error=0"
 start=$SECONDS
 say "$nightly, target $target"
 
-# The runtime's tests: its two test binaries (fmu-runtime/Cargo.toml), all but tests/panic_strategy.rs, a
+# The runtime's tests: its three test binaries (fmu-runtime/Cargo.toml), all but tests/panic_strategy.rs, a
 # compile check with the host's rustc, which cannot read a sanitized build.
-cargo "+$toolchain" test --quiet -p fmu-runtime --target "$target" --lib --test threads --test all \
+cargo "+$toolchain" test --quiet -p fmu-runtime --target "$target" --lib --test threads --test fmi3_boundary --test all \
     -- --skip panic_strategy::
 
 say "runtime tests: $((SECONDS - start)) s"
