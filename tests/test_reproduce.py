@@ -4,7 +4,7 @@ import io
 import os
 import pathlib
 import re
-import time
+import uuid
 import zipfile
 
 import commands
@@ -94,26 +94,28 @@ def verdict_states_the_limits(out, html):
 def test_a_reproduce_stopped_by_an_error_leaves_no_campaign_running(tmp_path):
     # reproduce starts the small campaign once the FMUs are packaged, beside its runs; here it stops right
     # after, at the SSP archives (out/ssp is a file). The campaign must stop with it (interrupted as by
-    # Ctrl-C), not go on writing out/campaign/ after reproduce has exited: it takes about 20 s to finish.
+    # Ctrl-C, its cluster closed), not go on writing out/campaign/ after reproduce has exited: it takes about
+    # 20 s to finish. Every process reproduce started, and theirs (Dask's workers, `syncfmu batch`),
+    # inherits the marker in its environment.
     out = tmp_path / "out"
     out.mkdir()
     (out / "ssp").write_text("not a folder")
-    done = commands.run([REPO / "target" / "release" / "syncfmu", "reproduce", "--out", out], expect=1)
+    marker = f"SYNCFMU_TEST_MARKER={uuid.uuid4()}".encode()
+    done = commands.run([REPO / "target" / "release" / "syncfmu", "reproduce", "--out", out], expect=1,
+                        env=dict(os.environ, SYNCFMU_TEST_MARKER=marker.decode().split("=", 1)[1]))
     assert f"{out / 'ssp'}" in done.stderr, done.stderr
-    campaign = str(out / "campaign")
 
-    def running() -> bool:
-        """A process whose command line names out/campaign (the campaign's --out) is alive."""
-        for cmdline in pathlib.Path("/proc").glob("[0-9]*/cmdline"):
+    def left() -> list[str]:
+        """The processes alive with the marker: their pids."""
+        pids = []
+        for environ in pathlib.Path("/proc").glob("[0-9]*/environ"):
             try:
-                if campaign.encode() in cmdline.read_bytes():
-                    return True
+                if marker in environ.read_bytes().split(b"\0"):
+                    pids.append(environ.parent.name)
             except OSError:  # gone meanwhile
                 pass
-        return False
+        return pids
 
-    deadline = time.monotonic() + 30
-    while running() and time.monotonic() < deadline:
-        time.sleep(0.5)
-    assert not running(), "the campaign outlived reproduce by 30 s"
-    assert not (out / "campaign" / "report.html").exists(), "the campaign ran to its end after reproduce exited"
+    # reproduce waits for the interrupted campaign: nothing of it is left to write out/campaign/.
+    assert left() == [], "processes of the campaign outlived reproduce"
+    assert not (out / "campaign" / "report.html").exists(), "the campaign ran to its end"

@@ -1,4 +1,4 @@
-//! Model exchange's own calls on the test harness (fmi2/me.rs).
+//! Model exchange's own calls on the test harness (fmu-runtime/src/fmi2/me.rs).
 
 use super::Harness;
 use fmu_runtime::fmi2::*;

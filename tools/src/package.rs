@@ -175,17 +175,19 @@ fn build_side_by_side(
     platforms: &[Platform],
 ) -> Result<(PathBuf, Vec<(Platform, PathBuf)>)> {
     std::thread::scope(|scope| {
-        let others: Vec<_> = (platforms.iter().copied().filter(|&p| p != Platform::Linux64))
+        let others: Vec<_> = platforms
+            .iter()
+            .copied()
+            .filter(|&p| p != Platform::Linux64)
             .map(|p| (p, scope.spawn(move || build_binary(fmu, packaging, p))))
             .collect();
         let host = build_binary(fmu, packaging, Platform::Linux64);
         // Every build is waited for before an error is returned: none is left running behind the lock.
         let others = others
             .into_iter()
-            .map(|(p, build)| {
-                let built =
-                    build.join().unwrap_or_else(|_| bail!("building {} for {} panicked", fmu.package, p.folder()));
-                built.map(|library| (p, library))
+            .map(|(p, build)| match build.join() {
+                Ok(built) => built.map(|library| (p, library)),
+                Err(_) => Err(anyhow::anyhow!("building {} for {} panicked", fmu.package, p.folder())),
             })
             .collect::<Vec<_>>();
         Ok((host?, others.into_iter().collect::<Result<_>>()?))

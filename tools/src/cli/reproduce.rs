@@ -72,6 +72,7 @@ fn start_campaign(out: &std::path::Path) -> std::result::Result<CampaignRun, Str
         .arg(out.join("fmus"))
         .arg("--syncfmu")
         .arg(exe)
+        .stdin(std::process::Stdio::null())
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
@@ -81,8 +82,9 @@ fn start_campaign(out: &std::path::Path) -> std::result::Result<CampaignRun, Str
 }
 
 /// The campaign's process and the thread collecting its output. Dropped unfinished (reproduce stopped at
-/// an error), it interrupts the campaign as Ctrl-C would, so that no campaign goes on writing into DIR
-/// after reproduce has exited; the campaign then closes its Dask cluster.
+/// an error), it interrupts the campaign as Ctrl-C would and waits for it to close its Dask cluster (its
+/// workers and their `syncfmu batch` processes with it), killing it after [`CAMPAIGN_GRACE`]: no campaign
+/// goes on writing into DIR after reproduce has exited.
 struct CampaignRun {
     pid: u32,
     output: Option<std::thread::JoinHandle<std::io::Result<std::process::Output>>>,
@@ -90,13 +92,27 @@ struct CampaignRun {
 
 impl Drop for CampaignRun {
     fn drop(&mut self) {
-        if self.output.as_ref().is_some_and(|thread| !thread.is_finished()) {
-            // Not finished: the child is not reaped yet (but for the instant between its reaping and the
-            // thread's end), so the pid is still the campaign's.
-            unsafe { libc::kill(self.pid as libc::pid_t, libc::SIGINT) };
+        let Some(thread) = self.output.take() else { return };
+        let signal = |signal| {
+            // SAFETY: kill(2) takes no pointers. While the thread runs, the child is not reaped (but for the
+            // instant between its reaping and the thread's end), so the pid is still the campaign's.
+            if !thread.is_finished() {
+                unsafe { libc::kill(self.pid as libc::pid_t, signal) };
+            }
+        };
+        signal(libc::SIGINT);
+        let interrupted = std::time::Instant::now();
+        while !thread.is_finished() && interrupted.elapsed() < CAMPAIGN_GRACE {
+            std::thread::sleep(std::time::Duration::from_millis(50));
         }
+        signal(libc::SIGKILL);
+        // Its pipes close with it: the thread ends.
+        let _ = thread.join();
     }
 }
+
+/// How long an interrupted campaign may take to close its cluster before it is killed.
+const CAMPAIGN_GRACE: std::time::Duration = std::time::Duration::from_secs(15);
 
 /// The started campaign's summary line, or why it failed (its stderr).
 fn finish_campaign(mut run: CampaignRun) -> std::result::Result<String, String> {
@@ -197,8 +213,9 @@ impl Stages {
     fn print(mut self) {
         self.end();
         eprintln!("reproduce's stages (wall time):");
+        let width = self.done.iter().map(|(what, _)| what.chars().count()).max().unwrap_or(0);
         for (what, seconds) in &self.done {
-            eprintln!("  {what:<60} {seconds:7.1} s");
+            eprintln!("  {what:<width$} {seconds:7.1} s");
         }
     }
 }
