@@ -291,9 +291,19 @@ def test_the_runtimes_own_tests_pass_on_windows(masters):
     # Wine's own errors on stderr here (the other tests compare outputs and keep them off): once, under
     # load, this binary printed nothing and exited 1, with nothing to say why.
     env = dict(env, WINEDEBUG="err+all")
-    done = wine.run([str(REPO / "tools" / "scripts" / "win64-cargo"), "test", "--release", "-p", "fmu-runtime",
-                     "--lib", "--tests"],
-                    env=env, text=True, timeout=1800)
+    command = [str(REPO / "tools" / "scripts" / "win64-cargo"), "test", "--release", "-p", "fmu-runtime", "--lib",
+               "--tests"]
+    for attempt in (1, 2):
+        try:
+            done = wine.run(command, env=env, text=True, timeout=1800)
+            break
+        except AssertionError as failure:
+            # Wine's own channel to its server broke ("wine client error:0: recvmsg: Connection reset by
+            # peer", once under load, as one test binary started while the server exited after the one
+            # before): no finding of the tests, which run once more (built: seconds). Any other failure, or
+            # that one twice, fails the test.
+            if attempt == 2 or "wine client error" not in str(failure):
+                raise
     results = re.findall(r"test result: ok\. (\d+) passed; (\d+) failed", done.stdout)
     # One result per test binary: the library's unit tests and each [[test]] target of the crate (--lib
     # --tests: no doc-tests, which cargo runs for another target too since 1.89).
