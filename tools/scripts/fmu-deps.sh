@@ -9,17 +9,10 @@
 # come after it, in reproduce's packaging (BENCHMARKS.md, issue 22). Nothing here is needed: should it fail,
 # the packager builds the same crates itself and reports any error.
 #
-# test.sh asks for the runtime's own tests for win64 too (--tests), which tests/test_windows.py runs under
-# Wine: built here, they are not built on a pytest worker's time.
-#
-#   tools/scripts/fmu-deps.sh [--tests]
+#   tools/scripts/fmu-deps.sh
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 cd "$root"
-# In a session of its own (phases.sh), this script is an autogroup of its own too where the kernel groups
-# sessions (sched_autogroup_enabled, Debian's default): nice alone ranks processes only within their group,
-# and the group would take half the CPU from the build beside it. The group's own nice ranks the group.
-if [ -w /proc/self/autogroup ]; then echo 19 >/proc/self/autogroup 2>/dev/null || true; fi
 export PATH="$root/.venv/bin:$HOME/.cargo/bin:$PATH"
 
 # The linux64 target as the packager names it (one source: tools/src/platform.rs).
@@ -38,10 +31,6 @@ else
 fi
 if [ -z "${SYNCFMU_NO_WIN64:-}" ] && tools/scripts/win64-cargo --missing >/dev/null; then
     tools/scripts/win64-cargo build --quiet --release --lib -p fmu-runtime || status=$?
-    if [ "${1:-}" = --tests ]; then
-        # The command of tests/test_windows.py, without running.
-        tools/scripts/win64-cargo test --quiet --release -p fmu-runtime --lib --tests --no-run || status=$?
-    fi
 fi
 if [ -n "$linux" ]; then
     wait "$linux" || status=$?

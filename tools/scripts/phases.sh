@@ -24,21 +24,16 @@ trap 'stop_fmu_deps; report_phases' EXIT
 
 # The FMU binaries' dependencies (win64's standard library among them) built beside the script's first
 # builds at the lowest CPU priority: they take the core those builds leave idle, and the packager finds them
-# built (tools/scripts/fmu-deps.sh; `start_fmu_deps --tests` builds the win64 runtime tests too). In a
-# session of their own, so that an early exit stops all of it.
+# built (tools/scripts/fmu-deps.sh). In a session of their own, so that an early exit stops all of it.
 fmu_deps=
 start_fmu_deps() {
     mkdir -p target
-    setsid -w nice -n 19 tools/scripts/fmu-deps.sh "$@" >target/fmu-deps.log 2>&1 &
+    setsid -w nice -n 19 tools/scripts/fmu-deps.sh >target/fmu-deps.log 2>&1 &
     fmu_deps=$!
 }
 wait_fmu_deps() {
     [ -n "$fmu_deps" ] || return 0
-    if ! wait "$fmu_deps"; then
-        echo "$(basename "$0"): warning: tools/scripts/fmu-deps.sh failed (the packager and the tests build what it" \
-            "left); the end of target/fmu-deps.log:" >&2
-        tail -n 20 target/fmu-deps.log >&2
-    fi
+    wait "$fmu_deps" || echo "$(basename "$0"): warning: tools/scripts/fmu-deps.sh failed (target/fmu-deps.log): the packager builds it all" >&2
     fmu_deps=
 }
 stop_fmu_deps() {

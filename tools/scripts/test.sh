@@ -9,7 +9,7 @@ source tools/scripts/phases.sh
 phase "setup (apt, rustup, .venv)" tools/scripts/setup.sh --tests
 export PATH="$HOME/.cargo/bin:$PATH"
 
-start_fmu_deps --tests
+start_fmu_deps
 # Formatting and lints first: they are the cheapest to fail. --all-features compiles each model's exported
 # C symbols (feature fmi-export), which plain builds leave out.
 phase "cargo fmt --check" cargo fmt --all -- --check
