@@ -9,7 +9,5 @@ source tools/scripts/phases.sh
 phase "setup (apt, rustup, .venv)" tools/scripts/setup.sh
 export PATH="$HOME/.cargo/bin:$PATH"
 
-start_fmu_deps
 phase "cargo build --release syncfmu" cargo build --release -p syncfmu
-phase "FMU dependencies (the rest)" wait_fmu_deps
 phase "syncfmu reproduce" cargo syncfmu reproduce --out out "$@"

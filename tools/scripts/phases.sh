@@ -20,22 +20,4 @@ report_phases() {
         printf '  %-32s %10s\n' "all" "$(phase_seconds "$phases_start")"
     } >&2
 }
-trap 'stop_fmu_deps; report_phases' EXIT
-
-# The FMU binaries' dependencies (win64's standard library among them) built beside the script's first
-# builds at the lowest CPU priority: they take the core those builds leave idle, and the packager finds them
-# built (tools/scripts/fmu-deps.sh). In a session of their own, so that an early exit stops all of it.
-fmu_deps=
-start_fmu_deps() {
-    mkdir -p target
-    setsid -w nice -n 19 tools/scripts/fmu-deps.sh >target/fmu-deps.log 2>&1 &
-    fmu_deps=$!
-}
-wait_fmu_deps() {
-    [ -n "$fmu_deps" ] || return 0
-    wait "$fmu_deps" || echo "$(basename "$0"): warning: tools/scripts/fmu-deps.sh failed (target/fmu-deps.log): the packager builds it all" >&2
-    fmu_deps=
-}
-stop_fmu_deps() {
-    if [ -n "$fmu_deps" ]; then kill -- -"$fmu_deps" 2>/dev/null || true; fi
-}
+trap report_phases EXIT

@@ -9,7 +9,6 @@ source tools/scripts/phases.sh
 phase "setup (apt, rustup, .venv)" tools/scripts/setup.sh --tests
 export PATH="$HOME/.cargo/bin:$PATH"
 
-start_fmu_deps
 # Formatting and lints first: they are the cheapest to fail. --all-features compiles each model's exported
 # C symbols (feature fmi-export), which plain builds leave out.
 phase "cargo fmt --check" cargo fmt --all -- --check
@@ -26,7 +25,6 @@ phase "cargo test --release" cargo test --release --workspace
 # runtime and models in target/sanitize, the runtime's threaded and bad-input tests and a fuzzer slice.
 phase "sanitize (ASan)" tools/scripts/sanitize.sh
 phase "describe --check" cargo syncfmu describe --check
-phase "FMU dependencies (the rest)" wait_fmu_deps
 phase "package (zig, glibc 2.17)" cargo syncfmu package --out dist
 # The fmpy suite on every core (pytest-xdist): each file's tests on one worker (tests/conftest.py groups
 # them), the slowest tests and each file's time listed at the end.
