@@ -4,8 +4,11 @@ import io
 import os
 import pathlib
 import re
+import signal
 import uuid
 import zipfile
+
+import pytest
 
 import commands
 from conftest import REPO
@@ -91,19 +94,26 @@ def verdict_states_the_limits(out, html):
             + 2 * ("error" not in paper), name
 
 
-def test_a_reproduce_stopped_by_an_error_leaves_no_campaign_running(tmp_path):
+@pytest.mark.parametrize("sigint", [signal.SIG_DFL, signal.SIG_IGN], ids=["foreground", "background"])
+def test_a_reproduce_stopped_by_an_error_leaves_no_campaign_running(tmp_path, sigint):
     # reproduce starts the small campaign once the FMUs are packaged, beside its runs; here it stops right
     # after, at the SSP archives (out/ssp is a file). The campaign must stop with it (interrupted as by
     # Ctrl-C, its cluster closed), not go on writing out/campaign/ after reproduce has exited: it takes about
     # 20 s to finish. Every process reproduce started, and theirs (Dask's workers, `syncfmu batch`),
-    # inherits the marker in its environment.
+    # inherits the marker in its environment. reproduce started as a shell's foreground command (SIGINT as
+    # the default) and as its background job (SIGINT ignored, which its children inherit): once, the suite
+    # run in the background saw two of the campaign's processes outlive reproduce (the interrupt ignored,
+    # the campaign killed after its grace, its workers orphaned).
     out = tmp_path / "out"
     out.mkdir()
     (out / "ssp").write_text("not a folder")
     marker = f"SYNCFMU_TEST_MARKER={uuid.uuid4()}".encode()
     done = commands.run([REPO / "target" / "release" / "syncfmu", "reproduce", "--out", out], expect=1,
-                        env=dict(os.environ, SYNCFMU_TEST_MARKER=marker.decode().split("=", 1)[1]))
+                        env=dict(os.environ, SYNCFMU_TEST_MARKER=marker.decode().split("=", 1)[1]),
+                        preexec_fn=lambda: signal.signal(signal.SIGINT, sigint))
     assert f"{out / 'ssp'}" in done.stderr, done.stderr
+    # The interrupt stopped it: it was not killed after its grace.
+    assert "did not stop within" not in done.stderr, done.stderr
 
     def left() -> list[str]:
         """The processes alive with the marker: their pids."""
