@@ -75,9 +75,13 @@ impl Drop for CampaignRun {
         // is joined, as they may hold the pipes it reads.
         let orphans = end_orphans(self.pid);
         if killed {
+            let left = match orphans {
+                0 => String::new(),
+                1 => ", and the process it left".to_string(),
+                n => format!(", and the {n} processes it left"),
+            };
             eprintln!(
-                "warning: the small campaign did not stop within {} s of its interrupt: killed, with the {orphans} \
-                 processes it left",
+                "warning: the small campaign did not stop within {} s of its interrupt: killed{left}",
                 CAMPAIGN_GRACE.as_secs()
             );
         }
